@@ -20,19 +20,15 @@ guaranteed depth exists stops the run with :class:`~ppadrc.errors.DegenerateInpu
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
 
-from . import network
-from .errors import DegenerateInputError, HypothesisViolation, ParameterError
+from .errors import DegenerateInputError, ParameterError
 from .faults import draw_fault_randomness, faulty_message, strategy_arrays
-from .geometry.depth import _CD3, _CF3, _PERMS3, _PSIGNS3, depth3d_one
-from .geometry.exact import exact3d_padded, exact3d_zoomed
-from .geometry.exact2d import centerpoint2d_one
-from .geometry.registry import get_algorithm
+from .geometry.kernels import centerpoint_2d, centerpoint_3d
+from .network.from_scenario import build_graphs, check_hypotheses, graph_is_random
 from .scenario import Scenario
 
 STREAMS = ("graph", "noise", "faults", "steps")
@@ -61,85 +57,6 @@ def run_streams(seed: int, run: int) -> dict[str, np.random.Generator]:
 # ------------------------------------------------------------------------------------------------
 # graphs
 # ------------------------------------------------------------------------------------------------
-
-
-def graph_is_random(sc: Scenario) -> bool:
-    return sc.graph["kind"] == "random_in_neighbourhoods"
-
-
-def build_graphs(sc: Scenario, rng: np.random.Generator | None = None) -> np.ndarray:
-    """G(0..T-1) as bool (T, n, n) with adj[t, i, j] iff j ∈ N_i^in(t) (see ``network``)."""
-    g = sc.graph
-    kind = g["kind"]
-    nb, nf, T, n = sc.n_normal, sc.n_faulty, sc.iterations, sc.n_agents
-    alg = get_algorithm(sc.centerpoint)
-    if kind == "random_in_neighbourhoods":
-        if rng is None:
-            raise ParameterError("rng", "random graphs need the run's graph stream")
-        return network.random_in_neighbourhoods(
-            nb,
-            nf,
-            T,
-            rng,
-            d=sc.dimension,
-            guarantee=alg.guarantee,
-            include_self=sc.include_self,
-            min_normal_in=int(g.get("min_normal_in", 1)),
-            max_normal_in=g.get("max_normal_in"),
-            faulty_links=g.get("faulty_links", "all"),
-            require_rooted_each_round=bool(g.get("require_rooted_each_round", True)),
-        )
-    if kind == "complete":
-        adj = network.complete_graph(n, T)
-    elif kind == "ring":
-        adj = network.ring(n, T, bidirectional=bool(g.get("bidirectional", True)))
-    elif kind == "star":
-        adj = network.star(n, T, center=int(g.get("center", 0)))
-    elif kind == "periodic_switching":
-        adj = network.periodic_switching(
-            nb, nf, T, period=g.get("period"), faulty_edges=g.get("faulty_edges", "all")
-        )
-    elif kind == "explicit":
-        base = network.graph_sequence_from_json(g["sequence"])
-        reps = -(-T // base.shape[0])
-        adj = np.concatenate([base] * reps, axis=0)[:T]
-        if adj.shape[1] != n:
-            raise ParameterError("graph.sequence", f"has n = {adj.shape[1]}; scenario has n = {n}")
-    else:  # pragma: no cover - validated by Scenario
-        raise ParameterError("graph.kind", f"unknown {kind!r}")
-    adj = np.array(adj, dtype=bool, copy=True)
-    adj[:, nb:, :] = False  # faulty agents do not run the algorithm
-    return adj
-
-
-def check_hypotheses(sc: Scenario, adj: np.ndarray) -> None:
-    """Fault condition with the algorithm's real guarantee, and repeated reachability of Ḡ(t).
-
-    Raises HypothesisViolation (unless ``allow_violations``). Graphs from
-    ``random_in_neighbourhoods`` satisfy both by construction (every round meets the fault
-    condition and has a rooted Ḡ(t); see ``network``), so they are not re-checked per run."""
-    if sc.allow_violations:
-        return
-    if graph_is_random(sc) and sc.graph.get("require_rooted_each_round", True):
-        return
-    alg = get_algorithm(sc.centerpoint)
-    rep = network.check_fault_condition(
-        adj, sc.n_normal, alg.guarantee, sc.dimension, sc.include_self
-    )
-    if not rep.ok:
-        v = rep.violations[0]
-        raise HypothesisViolation(
-            f"graph: faulty in-neighbours beyond the guarantee of {sc.centerpoint!r}: at t={v.t} "
-            f"agent {v.i} has n_f = {v.n_f} >= g({v.m}, {sc.dimension}) = {v.g} "
-            f"({len(rep.violations)} violation(s)). Set allow_violations to run anyway."
-        )
-    if sc.n_normal > 1:
-        rr = network.repeatedly_reachable(adj, n_normal=sc.n_normal)
-        if not rr.windows:
-            raise HypothesisViolation(
-                "graph: the normal subgraph sequence has no jointly reachable window over the "
-                "horizon (Definitions 1-2). Set allow_violations to run anyway."
-            )
 
 
 # ------------------------------------------------------------------------------------------------
@@ -179,100 +96,6 @@ def build_run_inputs(sc: Scenario, seed: int, run: int, shared_adj: np.ndarray |
 # ------------------------------------------------------------------------------------------------
 # the kernel
 # ------------------------------------------------------------------------------------------------
-
-
-@njit(cache=True)
-def _centerpoint_2d(buf, m, ws, idx, ang, half, nl, nr, px, py, out):
-    """Centerpoint of buf[:m] (m x 2) into out; returns (exact depth, violation, scale, k)."""
-    mx = 0.0
-    for q in range(m):
-        mx = max(mx, abs(buf[q, 0]), abs(buf[q, 1]))
-    e = 0
-    if mx > 0.0:
-        e = math.frexp(mx)[1]
-    for q in range(m):
-        px[q] = np.ldexp(buf[q, 0], -e)
-        py[q] = np.ldexp(buf[q, 1], -e)
-    k = (m + 2) // 3
-    qx, qy, dep, v = centerpoint2d_one(px, py, m, k, ws, idx, ang, half, nl, nr)
-    out[0] = np.ldexp(qx, e)
-    out[1] = np.ldexp(qy, e)
-    return dep, np.ldexp(v, e), mx, k
-
-
-@njit(cache=True)
-def _centerpoint_3d(buf, m, out):
-    """Centerpoint of buf[:m] (m x 3) into out with the ``exact`` kernel; returns (exact depth,
-    k = ceil(m/4), violation bound: 0 when depth >= k). A point repeated >= k times is returned
-    exactly first (as in 2-D)."""
-    k = (m + 3) // 4
-    for i in range(m):
-        mult = 0
-        for j in range(m):
-            if buf[j, 0] == buf[i, 0] and buf[j, 1] == buf[i, 1] and buf[j, 2] == buf[i, 2]:
-                mult += 1
-        if mult >= k:
-            out[:] = buf[i]
-            return mult, k, 0.0
-    dep = exact3d_padded(buf, m, k, False, False, out)
-    if dep >= k:
-        return dep, k, 0.0
-    # Rare: the set collapsed to a tiny cluster plus far outliers, below the LP tolerance of the
-    # default unit scaling. Re-solve with the LP zoomed on the cluster (verified exactly).
-    mx = 0.0
-    for q in range(m):
-        for c in range(3):
-            mx = max(mx, abs(buf[q, c]))
-    e = math.frexp(mx)[1] if mx > 0.0 else 0
-    P = np.empty((m, 3))
-    for q in range(m):
-        for c in range(3):
-            P[q, c] = math.ldexp(buf[q, c], -e)
-    pt, dz = exact3d_zoomed(P, k, False, True)
-    if dz >= k:
-        for c in range(3):
-            out[c] = math.ldexp(pt[c], e)
-        return dz, k, 0.0
-    # No double found in D_k. D_k lies in the hull of ANY m - k + 1 of the points, in particular
-    # of the m - k + 1 nearest the median: the centre of their bounding box is within its
-    # diagonal of D_k. Returned with that distance as the (rigorous) violation bound.
-    med = np.empty(3)
-    for c in range(3):
-        med[c] = np.median(buf[:m, c])
-    dist = np.empty(m)
-    for q in range(m):
-        dist[q] = max(abs(buf[q, 0] - med[0]), abs(buf[q, 1] - med[1]), abs(buf[q, 2] - med[2]))
-    order = np.argsort(dist)
-    diag = 0.0
-    for c in range(3):
-        lo = buf[order[0], c]
-        hi = lo
-        for q in range(m - k + 1):
-            lo = min(lo, buf[order[q], c])
-            hi = max(hi, buf[order[q], c])
-        out[c] = 0.5 * (lo + hi)
-        diag += (hi - lo) ** 2
-    return _depth3_exact(buf, m, out), k, 2.0 * math.sqrt(diag)
-
-
-@njit(cache=True)
-def _depth3_exact(buf, m, z):
-    """Exact Tukey depth of z w.r.t. buf[:m] (power-of-two scaling as in ``depth._prepare``)."""
-    mx = 0.0
-    for q in range(m):
-        for c in range(3):
-            mx = max(mx, abs(buf[q, c]))
-    for c in range(3):
-        mx = max(mx, abs(z[c]))
-    e = math.frexp(mx)[1] if mx > 0.0 else 0
-    P = np.empty((m, 3))
-    for q in range(m):
-        for c in range(3):
-            P[q, c] = math.ldexp(buf[q, c], -e)
-    zz = np.empty(3)
-    for c in range(3):
-        zz[c] = math.ldexp(z[c], -e)
-    return depth3d_one(P, zz, _CF3.copy(), _CD3.copy(), _PERMS3.copy(), _PSIGNS3.copy())
 
 
 @njit(cache=True)
@@ -400,11 +223,11 @@ def run_kernel(
                 dep, kk, viol = 0, 0, 0.0
             else:
                 if d == 2:
-                    dep, viol, scale, kk = _centerpoint_2d(
+                    dep, viol, scale, kk = centerpoint_2d(
                         buf, m, ws, idx, ang, half, nl, nr, px, py, s
                     )
                 else:
-                    dep, kk, viol = _centerpoint_3d(buf, m, s)
+                    dep, kk, viol = centerpoint_3d(buf, m, s)
                     scale = np.abs(buf[:m]).max()
                 if dep < kk:
                     # rounding-level centerpoint (see ROUNDING_TOL_REL) or a genuine failure

@@ -47,7 +47,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from .errors import HypothesisViolation, ParameterError
+from ..errors import HypothesisViolation, ParameterError
 
 __all__ = [
     "FaultConditionReport",
