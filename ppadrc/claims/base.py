@@ -1,0 +1,217 @@
+"""Claims, hypotheses and verdicts as data (the suite's vocabulary).
+
+A :class:`Claim` is one statement of the paper (or one declared guarantee of the centerpoint
+registry): an id (``T1-safety``, ``L4-variance``, ``depth/exact2d``, ...), the paper's number and
+LaTeX label, the statement verbatim, its hypotheses as checkable predicates, and a check that
+returns a :class:`Verdict`:
+
+* ``refuted``: the evidence excludes the claim (an exact certificate, or a one-sided confidence
+  bound at the stated level α that lies on the wrong side of the claimed bound);
+* ``consistent``: it does not; ``margin`` says by how much the relevant confidence bound stays
+  on the claim's side;
+* ``inapplicable``: a hypothesis of the claim fails for this case (``failed_hypotheses`` says
+  which); the claim is never checked outside its hypotheses;
+* ``inconclusive``: for limit statements (``lim_{t→∞}``) a finite horizon cannot refute, and the
+  finite-horizon evidence does not show the required trend either.
+
+A *case* is plain JSON data (a scenario as ``ppadrc.scenario/v1``, seeds and run-index ranges, and
+claim-specific parameters). A check is a pure function of (case, α): the same case gives the
+same evidence bit for bit, which is what ``ppadrc replay`` verifies.
+
+Monte Carlo claims separate exploring from confirming: :meth:`Claim.explore` may look at the
+exploration runs as often as it likes (choose a direction, an agent, a threshold, steer a
+search); :meth:`Claim.confirm` evaluates the chosen parameters once on fresh, independent runs,
+and only that test decides.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+STATUSES = ("refuted", "consistent", "inapplicable", "inconclusive")
+
+#: run-index ranges: exploration runs, confirmation runs, re-confirmation of a searched candidate.
+#: Every run index is an independent random stream (``SeedSequence(seed, spawn_key=(run,))``).
+EXPLORE_BASE = 0
+CONFIRM_BASE = 1 << 20
+RECONFIRM_BASE = 1 << 21
+
+
+@dataclass(frozen=True)
+class HypothesisResult:
+    """Outcome of one hypothesis on one case."""
+
+    id: str
+    ok: bool
+    detail: str = ""
+
+    def to_json(self) -> dict[str, Any]:
+        return {"id": self.id, "ok": self.ok, "detail": self.detail}
+
+
+@dataclass(frozen=True)
+class Hypothesis:
+    """A hypothesis of a claim, as the paper states it (``text``)."""
+
+    id: str
+    text: str
+
+    def to_json(self) -> dict[str, Any]:
+        return {"id": self.id, "text": self.text}
+
+
+@dataclass
+class Evidence:
+    """What a check measured.
+
+    estimate: the point estimate of the statistic the claim is about (JSON-able).
+    bound: the relevant one-sided confidence bound (or exact value) of that statistic.
+    claimed: the value the claim asserts the statistic respects.
+    margin: signed, in the statistic's units: > 0 means ``bound`` lies on the claim's side of
+        ``claimed`` by that much; < 0 means the claim is excluded (refuted).
+    method: how ``bound`` was obtained (exact certificate, Clopper-Pearson, Student t, ...).
+    alpha: the level of the test (0 for exact certificates).
+    n: number of Monte Carlo runs (or examples) the bound rests on.
+    details: anything else worth keeping (JSON-able).
+    """
+
+    estimate: Any
+    bound: Any
+    claimed: Any
+    margin: float
+    method: str
+    alpha: float
+    n: int
+    details: dict[str, Any] = field(default_factory=dict)
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "estimate": _jsonable(self.estimate),
+            "bound": _jsonable(self.bound),
+            "claimed": _jsonable(self.claimed),
+            "margin": _jsonable(self.margin),
+            "method": self.method,
+            "alpha": self.alpha,
+            "n": self.n,
+            "details": _jsonable(self.details),
+        }
+
+
+@dataclass
+class Verdict:
+    """The result of checking one claim on one case."""
+
+    claim_id: str
+    status: str
+    evidence: Evidence | None = None
+    failed_hypotheses: list[HypothesisResult] = field(default_factory=list)
+    hypotheses: list[HypothesisResult] = field(default_factory=list)
+    note: str = ""
+
+    def __post_init__(self) -> None:
+        if self.status not in STATUSES:
+            raise ValueError(f"status must be one of {STATUSES}; got {self.status!r}")
+
+    @property
+    def margin(self) -> float | None:
+        return None if self.evidence is None else self.evidence.margin
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "claim": self.claim_id,
+            "status": self.status,
+            "evidence": None if self.evidence is None else self.evidence.to_json(),
+            "failed_hypotheses": [h.to_json() for h in self.failed_hypotheses],
+            "hypotheses": [h.to_json() for h in self.hypotheses],
+            "note": self.note,
+        }
+
+
+class Claim:
+    """Base class of a claim. Subclasses set the class attributes and implement
+    :meth:`check_hypotheses`, :meth:`explore` (optional) and :meth:`confirm`.
+
+    ``check(case, alpha)`` = hypotheses -> explore -> confirm -> verdict. ``alpha`` is the level
+    of this claim's single confirmatory test (the caller splits a run's error budget).
+    """
+
+    id: str = ""
+    number: str = ""  # "Theorem 1", "Lemma 4", "registry"
+    label: str = ""  # LaTeX label, e.g. "th:consensus"
+    statement: str = ""  # verbatim (LaTeX) from the paper
+    reading: str = ""  # how the statement is checked (finite horizon, which t, ...)
+    hypotheses: tuple[Hypothesis, ...] = ()
+    monte_carlo: bool = True
+
+    # -- to implement -------------------------------------------------------------------------
+    def check_hypotheses(self, case: dict[str, Any]) -> list[HypothesisResult]:
+        return []
+
+    def explore(self, case: dict[str, Any]) -> tuple[float, dict[str, Any]]:
+        """(score, params): score is how close the case looks to a violation (larger = closer;
+        used by the search), params what :meth:`confirm` needs. Default: no exploration."""
+        return 0.0, {}
+
+    def confirm(self, case: dict[str, Any], params: dict[str, Any], alpha: float) -> Evidence:
+        raise NotImplementedError
+
+    def strategy(self, profile: str = "ci"):
+        """A Hypothesis strategy of cases for the search (see :mod:`ppadrc.claims.cases`)."""
+        raise NotImplementedError
+
+    # -- driver -------------------------------------------------------------------------------
+    def check(
+        self, case: dict[str, Any], alpha: float, params: dict[str, Any] | None = None
+    ) -> tuple[Verdict, dict[str, Any]]:
+        """Check the claim on ``case`` at level ``alpha``; returns (verdict, params used).
+        With ``params`` (e.g. from a stored report) exploration is skipped."""
+        hyps = self.check_hypotheses(case)
+        failed = [h for h in hyps if not h.ok]
+        if failed:
+            return Verdict(self.id, "inapplicable", None, failed, hyps), {}
+        if params is None:
+            _, params = self.explore(case)
+        ev = self.confirm(case, params, alpha)
+        status = self.decide(ev)
+        return Verdict(self.id, status, ev, [], hyps, note=ev.details.get("note", "")), params
+
+    def decide(self, ev: Evidence) -> str:
+        if ev.details.get("inconclusive"):
+            return "inconclusive"
+        return "refuted" if ev.margin < 0 else "consistent"
+
+    def describe(self) -> dict[str, Any]:
+        return {
+            "id": self.id,
+            "number": self.number,
+            "label": self.label,
+            "statement": self.statement,
+            "reading": self.reading,
+            "hypotheses": [h.to_json() for h in self.hypotheses],
+            "monte_carlo": self.monte_carlo,
+        }
+
+
+def _jsonable(x: Any) -> Any:
+    """Plain JSON types (numpy scalars/arrays -> Python; non-finite floats -> strings)."""
+    import numpy as np
+
+    if isinstance(x, dict):
+        return {str(k): _jsonable(v) for k, v in x.items()}
+    if isinstance(x, list | tuple):
+        return [_jsonable(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return _jsonable(x.tolist())
+    if isinstance(x, np.bool_ | bool):
+        return bool(x)
+    if isinstance(x, np.integer):
+        return int(x)
+    if isinstance(x, np.floating | float):
+        v = float(x)
+        if math.isfinite(v):
+            return v
+        return "inf" if v > 0 else ("-inf" if v < 0 else "nan")
+    return copy.deepcopy(x)

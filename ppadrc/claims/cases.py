@@ -1,0 +1,200 @@
+"""Hypothesis strategies of *cases* (plain JSON data) for each kind of claim.
+
+Built from Hypothesis primitives, so that shrinking gives small, readable cases. Run counts
+come from the profile: ``tiny`` (the pytest property checks), ``ci`` (``ppadrc verify``'s
+default) and ``thorough``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from hypothesis import strategies as st
+
+PROFILES: dict[str, dict[str, int]] = {
+    "tiny": {"runs_explore": 40, "runs_confirm": 150, "max_T": 25, "examples": 6},
+    "ci": {"runs_explore": 100, "runs_confirm": 400, "max_T": 40, "examples": 12},
+    "thorough": {"runs_explore": 400, "runs_confirm": 4000, "max_T": 120, "examples": 400},
+}
+
+
+def profile_settings(profile: str) -> dict[str, int]:
+    from ..errors import ParameterError
+
+    if profile not in PROFILES:
+        raise ParameterError("profile", f"must be one of {sorted(PROFILES)}; got {profile!r}")
+    return PROFILES[profile]
+
+
+def scenario_case(
+    scenario: dict[str, Any], seed: int, confirm_seed: int, profile: str = "ci"
+) -> dict[str, Any]:
+    p = profile_settings(profile)
+    return {
+        "kind": "scenario",
+        "scenario": scenario,
+        "seed": int(seed),
+        "confirm_seed": int(confirm_seed),
+        "runs_explore": p["runs_explore"],
+        "runs_confirm": p["runs_confirm"],
+        "transcripts": 2,
+    }
+
+
+_coord = st.floats(-1.0, 1.0, allow_nan=False)
+_far = st.floats(-6.0, 6.0, allow_nan=False)
+
+
+@st.composite
+def adversarial_scenarios(draw, d: int | None = None, max_T: int = 40) -> dict[str, Any]:
+    """Scenario JSON within the paper's hypotheses as printed (no self; eq. ``eq:neighbor``
+    n_f (d+1) < |N_i^in| on the complete graph), with Byzantine agents placed anywhere."""
+    d = draw(st.sampled_from([2, 2, 2, 3])) if d is None else d
+    nb = draw(st.integers(d + 2, 8))
+    # complete graph: |N_i^in| = n̄ - 1 + n_f, condition n_f (d + 1) < n̄ - 1 + n_f
+    nf_max = max(0, (nb - 2) // d)
+    nf = draw(st.integers(min(1, nf_max), nf_max))
+    x0 = draw(st.lists(st.lists(_coord, min_size=d, max_size=d), min_size=nb, max_size=nb))
+    kind = draw(
+        st.sampled_from(
+            ["fixed", "uniform_box", "equivocate", "adaptive_target", "adaptive_outward"]
+        )
+    )
+    vec = st.lists(_far, min_size=d, max_size=d)
+    if kind == "fixed":
+        strat = {"kind": kind, "point": draw(vec)}
+    elif kind == "uniform_box":
+        lo = draw(vec)
+        width = draw(st.lists(st.floats(0.0, 1.0), min_size=d, max_size=d))
+        strat = {"kind": kind, "low": lo, "high": [a + b for a, b in zip(lo, width)]}
+    elif kind == "equivocate":
+        strat = {"kind": kind, "points": draw(st.lists(vec, min_size=1, max_size=3))}
+    elif kind == "adaptive_target":
+        strat = {"kind": kind, "target": draw(vec), "factor": draw(st.sampled_from([1.0, 3.0]))}
+    else:
+        strat = {"kind": kind, "factor": draw(st.sampled_from([2.0, 10.0]))}
+    ups = draw(st.sampled_from([0.6, 0.75, 0.9]))
+    lam = draw(st.sampled_from([0.25, 1.0, 2.0, 3.0]))
+    gl = draw(st.sampled_from([g for g in (0.5, 0.6, 0.8, 0.9) if g > 1 - ups]))
+    noisy = draw(st.sampled_from([None, [d - 1]]))
+    return {
+        "schema": "ppadrc.scenario/v1",
+        "name": "generated-adversarial",
+        "dimension": d,
+        "initial_states": x0,
+        "faulty": {"count": nf, "strategy": strat if nf else {"kind": "silent"}},
+        "graph": {"kind": "complete"},
+        "noise": {"scale": lam, "decay": ups, "dims": noisy},
+        "step_size": {"kind": "constant", "value": gl, "gamma_l": gl, "gamma_m": gl},
+        "iterations": draw(st.integers(5, max_T)),
+        "runs": 100,
+        "centerpoint": "exact2d" if d == 2 else "exact",
+        "include_self": False,
+    }
+
+
+def scenario_cases(profile: str = "ci"):
+    p = profile_settings(profile)
+    return st.builds(
+        lambda sc, s1, s2: scenario_case(sc, s1, s2, profile),
+        adversarial_scenarios(max_T=p["max_T"]),
+        st.integers(0, 2**16),
+        st.integers(2**16, 2**17),
+    )
+
+
+# -- Lemma 2: distributions with known mean and covariance ----------------------------------
+
+
+def distribution_cases():
+    return st.fixed_dictionaries(
+        {
+            "kind": st.just("distribution"),
+            "family": st.sampled_from(["gaussian", "student_t5", "uniform", "extremal"]),
+            "d": st.integers(1, 4),
+            "chi": st.floats(0.5, 20.0),
+            "samples": st.just(4000),
+            "seed": st.integers(0, 2**16),
+        }
+    )
+
+
+def sample_distribution(case: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
+    """(samples (N, d) with E = 0 and covariance I, their D² = zᵀz)."""
+    rng = np.random.default_rng(int(case["seed"]))
+    d, n, fam, chi = int(case["d"]), int(case["samples"]), case["family"], float(case["chi"])
+    if fam == "gaussian":
+        z = rng.standard_normal((n, d))
+    elif fam == "student_t5":
+        z = rng.standard_t(5, size=(n, d)) / math.sqrt(5 / 3)
+    elif fam == "uniform":
+        z = rng.uniform(-math.sqrt(3), math.sqrt(3), size=(n, d))
+    elif fam == "extremal":
+        # ±sqrt(c) e_k with total probability d/c, else 0: mean 0, covariance I, and
+        # P{D² >= c} = d/c exactly for c = max(chi, d) (the bound is attained)
+        c = max(chi, float(d))
+        z = np.zeros((n, d))
+        hit = rng.random(n) < d / c
+        k = rng.integers(0, d, size=n)
+        sign = rng.choice([-1.0, 1.0], size=n)
+        z[np.flatnonzero(hit), k[hit]] = sign[hit] * math.sqrt(c)
+    else:
+        from ..errors import ParameterError
+
+        raise ParameterError("family", f"unknown distribution family {fam!r}")
+    return z, np.einsum("ri,ri->r", z, z)
+
+
+# -- Theorem 3 (geometry) --------------------------------------------------------------------
+
+
+@st.composite
+def hull_cases(draw):
+    d = draw(st.sampled_from([2, 3]))
+    n = draw(st.integers(d + 1, 8))
+    pts = draw(st.lists(st.lists(_coord, min_size=d, max_size=d), min_size=n, max_size=n))
+    dims = draw(st.lists(st.integers(0, d - 1), min_size=1, max_size=d - 1, unique=True))
+    r = draw(st.lists(st.floats(0.0, 2.0), min_size=len(dims), max_size=len(dims)))
+    return {"kind": "hull", "points": pts, "noisy_dims": sorted(dims), "r": r}
+
+
+# -- Lemma 6 ---------------------------------------------------------------------------------
+
+
+@st.composite
+def dp_cases(draw):
+    ups = draw(st.floats(0.3, 0.99))
+    frac = draw(st.floats(0.01, 0.99))
+    gl = (1 - ups) + frac * ups  # in (1 - υ, 1)
+    return {
+        "kind": "dp",
+        "h": draw(st.integers(0, 40)),
+        "ell": draw(st.floats(1e-3, 50.0)),
+        "lam": draw(st.floats(0.1, 5.0)),
+        "ups": ups,
+        "gamma_l": gl,
+        "delta": 10.0 ** -draw(st.floats(1.0, 15.0)),
+    }
+
+
+# -- depth guarantees ------------------------------------------------------------------------
+
+
+def point_set_cases(alg):
+    from ..testing.points import point_sets
+
+    dims = [d for d in (2, 3) if alg.dims is None or d in alg.dims] or [1]
+    n_max = min(alg.max_n or 30, 30)
+    trials = 40 if alg.probability is not None else 1
+    return st.builds(
+        lambda pts, s: {
+            "kind": "points",
+            "points": np.asarray(pts).tolist(),
+            "seed": s,
+            "trials": trials,
+        },
+        st.sampled_from(dims).flatmap(lambda d: point_sets(d=d, n_min=d + 1, n_max=n_max)),
+        st.integers(0, 2**16),
+    )

@@ -1,0 +1,103 @@
+"""Monte Carlo samples for the claims: final values and transcripts of a case's runs.
+
+A scenario case is plain data::
+
+    {"kind": "scenario", "scenario": <ppadrc.scenario/v1>, "seed": S, "confirm_seed": S2,
+     "runs_explore": R_e, "runs_confirm": R_c}
+
+Exploration uses runs ``EXPLORE_BASE .. +R_e`` of ``seed``; confirmation uses runs
+``CONFIRM_BASE .. +R_c`` of ``confirm_seed``. Different (seed, run) pairs are independent
+random streams, so the confirmation is independent of everything the exploration saw.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+from typing import Any
+
+import numpy as np
+
+from .. import dynamics
+from ..errors import HypothesisViolation
+from ..scenario import Scenario
+from .base import CONFIRM_BASE, EXPLORE_BASE, HypothesisResult
+
+
+@functools.lru_cache(maxsize=64)
+def _scenario(blob: str) -> Scenario:
+    return Scenario.from_json(json.loads(blob))
+
+
+def scenario_of(case: dict[str, Any]) -> Scenario:
+    return _scenario(json.dumps(case["scenario"], sort_keys=True))
+
+
+@functools.lru_cache(maxsize=32)
+def _finals(blob: str, seed: int, start: int, stop: int, iterations: int | None) -> np.ndarray:
+    sc = _scenario(blob)
+    if iterations is not None and iterations != sc.iterations:
+        sc = sc.replace(iterations=iterations)
+    finals, _, _ = dynamics.run_batch(sc, seed, range(start, stop))
+    finals.setflags(write=False)
+    return finals
+
+
+def finals(case: dict[str, Any], phase: str, iterations: int | None = None) -> np.ndarray:
+    """x̄(T) of the phase's runs ("explore" or "confirm"), shape (R, n̄, d), read-only."""
+    blob = json.dumps(case["scenario"], sort_keys=True)
+    if phase == "explore":
+        seed, base, runs = int(case["seed"]), EXPLORE_BASE, int(case["runs_explore"])
+    elif phase == "confirm":
+        seed, base, runs = int(case["confirm_seed"]), CONFIRM_BASE, int(case["runs_confirm"])
+    else:  # pragma: no cover - internal
+        raise ValueError(phase)
+    return _finals(blob, seed, base, base + runs, iterations)
+
+
+def xi(case: dict[str, Any], phase: str) -> np.ndarray:
+    """ξ per run: the mean over the normal agents of x_i(T) (they agree up to the
+    disagreement at T), shape (R, d)."""
+    return finals(case, phase).mean(axis=1)
+
+
+def scenario_hypotheses(case: dict[str, Any]) -> list[HypothesisResult]:
+    """The hypotheses every scenario claim shares: PP-ADRC as the paper defines it
+    (Algorithm 1's step-size and noise constraints, s_i(t) from the in-neighbours only) and the
+    graph hypotheses of Lemma 1 (eq. ``eq:neighbor``) and Theorem 1 (repeated reachability),
+    evaluated on the graphs of the case's first exploration run (random graphs are re-checked
+    in every run by the engine; a violation there also makes the claim inapplicable)."""
+    sc = scenario_of(case)
+    out = []
+    lam, ups, gl, gm = sc.noise_scale, sc.noise_decay, sc.gamma_l, sc.gamma_m
+    ok = 0 < gl <= gm < 1 and gl > 1 - ups
+    out.append(
+        HypothesisResult(
+            "H-step",
+            ok,
+            f"0 < γ_l = {gl} <= γ_m = {gm} < 1 and γ_l > 1 - υ = {1 - ups:.6g}",
+        )
+    )
+    out.append(
+        HypothesisResult(
+            "H-alg",
+            not sc.include_self,
+            "s_i(t) is a centerpoint of the in-neighbours' transmissions (G(t) has no self "
+            "loops)" + ("" if not sc.include_self else "; this case uses include_self = true"),
+        )
+    )
+    out.append(HypothesisResult("H-noise", lam > 0, f"λ = {lam} > 0 (Σ(t) = λ²υ^{{2t}} I)"))
+    try:
+        st = dynamics.run_streams(int(case["seed"]), EXPLORE_BASE)
+        adj = dynamics.build_graphs(sc, st["graph"]) if dynamics.graph_is_random(sc) else None
+        if adj is None:
+            adj = dynamics.build_graphs(sc)
+        if sc.allow_violations:
+            sc2 = sc.replace(allow_violations=False)
+        else:
+            sc2 = sc
+        dynamics.check_hypotheses(sc2, adj)
+        out.append(HypothesisResult("H-graph", True, "fault condition and repeated reachability"))
+    except HypothesisViolation as exc:
+        out.append(HypothesisResult("H-graph", False, str(exc)))
+    return out

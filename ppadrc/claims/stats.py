@@ -1,0 +1,105 @@
+"""One-sided confidence bounds and error control for the claims' Monte Carlo verdicts.
+
+Every bound here is one-sided at level α: ``P(bound on the wrong side of the truth) <= α`` —
+exactly (Clopper-Pearson), under normality (chi-square) or asymptotically (Student t on means;
+the fourth-moment bound on variances). The meta-tests (``tests/meta/``) measure the realised
+false-refutation rate and the power on synthetic cases with known truth.
+
+Error control over a run: a run of ``ppadrc verify`` (or of ``properties/``) makes K
+confirmatory tests; :func:`bonferroni` gives each α_run / K, so the probability that any claim
+is falsely refuted in the run is at most α_run, whatever the dependence between the tests.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy import stats
+
+from ..errors import ParameterError
+
+
+def _check_alpha(alpha: float) -> float:
+    if not (isinstance(alpha, int | float) and 0.0 < float(alpha) < 1.0):
+        raise ParameterError("alpha", f"must lie in (0, 1); got {alpha!r}")
+    return float(alpha)
+
+
+def bonferroni(alpha_total: float, k: int) -> float:
+    """Per-test level so that K tests have family-wise error rate <= alpha_total."""
+    _check_alpha(alpha_total)
+    if k < 1:
+        raise ParameterError("k", f"number of tests must be >= 1; got {k}")
+    return alpha_total / k
+
+
+def clopper_pearson_upper(k: int, n: int, alpha: float) -> float:
+    """Exact one-sided upper confidence bound for a binomial proportion (k successes in n)."""
+    alpha = _check_alpha(alpha)
+    if n < 1 or not 0 <= k <= n:
+        raise ParameterError("k", f"need 0 <= k <= n, n >= 1; got k={k}, n={n}")
+    if k == n:
+        return 1.0
+    return float(stats.beta.ppf(1.0 - alpha, k + 1, n - k))
+
+
+def clopper_pearson_lower(k: int, n: int, alpha: float) -> float:
+    """Exact one-sided lower confidence bound for a binomial proportion."""
+    alpha = _check_alpha(alpha)
+    if n < 1 or not 0 <= k <= n:
+        raise ParameterError("k", f"need 0 <= k <= n, n >= 1; got k={k}, n={n}")
+    if k == 0:
+        return 0.0
+    return float(stats.beta.ppf(alpha, k, n - k + 1))
+
+
+def mean_bounds(x: np.ndarray, alpha: float) -> tuple[float, float, float, float]:
+    """(mean, standard error, one-sided lower bound, one-sided upper bound) of E[x] by the
+    Student t interval (exact under normality, asymptotically valid by the CLT)."""
+    alpha = _check_alpha(alpha)
+    x = np.asarray(x, dtype=np.float64).ravel()
+    n = x.size
+    if n < 2:
+        raise ParameterError("runs", f"a mean bound needs >= 2 samples; got {n}")
+    m = float(x.mean())
+    se = float(x.std(ddof=1) / math.sqrt(n))
+    q = float(stats.t.ppf(1.0 - alpha, n - 1))
+    return m, se, m - q * se, m + q * se
+
+
+def variance_lower_bound(x: np.ndarray, alpha: float) -> tuple[float, float]:
+    """(sample variance, one-sided lower confidence bound of var(x)).
+
+    The smaller of two bounds: the chi-square bound (exact under normality) and the asymptotic
+    bound s² - z_{1-α} sqrt((m4 - s⁴)/n) (valid for any distribution with a finite fourth
+    moment). Taking the minimum keeps the bound valid when either model holds."""
+    alpha = _check_alpha(alpha)
+    x = np.asarray(x, dtype=np.float64).ravel()
+    n = x.size
+    if n < 3:
+        raise ParameterError("runs", f"a variance bound needs >= 3 samples; got {n}")
+    s2 = float(x.var(ddof=1))
+    chi = (n - 1) * s2 / float(stats.chi2.ppf(1.0 - alpha, n - 1))
+    c = x - x.mean()
+    m4 = float(np.mean(c**4))
+    z = float(stats.norm.ppf(1.0 - alpha))
+    adf = s2 - z * math.sqrt(max(m4 - s2 * s2, 0.0) / n)
+    return s2, min(chi, adf)
+
+
+def variance_upper_bound(x: np.ndarray, alpha: float) -> tuple[float, float]:
+    """(sample variance, one-sided upper confidence bound of var(x)); the larger of the
+    chi-square and the fourth-moment bounds (see :func:`variance_lower_bound`)."""
+    alpha = _check_alpha(alpha)
+    x = np.asarray(x, dtype=np.float64).ravel()
+    n = x.size
+    if n < 3:
+        raise ParameterError("runs", f"a variance bound needs >= 3 samples; got {n}")
+    s2 = float(x.var(ddof=1))
+    chi = (n - 1) * s2 / float(stats.chi2.ppf(alpha, n - 1))
+    c = x - x.mean()
+    m4 = float(np.mean(c**4))
+    z = float(stats.norm.ppf(1.0 - alpha))
+    adf = s2 + z * math.sqrt(max(m4 - s2 * s2, 0.0) / n)
+    return s2, max(chi, adf)

@@ -1,0 +1,77 @@
+"""Confirmatory tests shared by several claims (each one test at level α on fresh runs)."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from scipy.spatial import ConvexHull, QhullError
+
+from ..geometry.hull import distance_to_hull
+from .base import Evidence
+from .stats import mean_bounds
+
+
+def hull_direction(points: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, float, float]:
+    """A unit direction w in which q is (or comes closest to being) outside conv(points):
+    (w, h(w) = max_j w·p_j, signed distance). Outside: w points from the nearest hull point to q
+    and the signed distance is the Euclidean distance. Inside a full-dimensional hull: the
+    outward normal of the nearest facet, and minus the distance to it."""
+    dist, p = distance_to_hull(points, q, return_point=True)
+    if dist > 0:
+        w = (q - p) / np.linalg.norm(q - p)
+        return w, float(np.max(points @ w)), float(dist)
+    d = points.shape[1]
+    try:
+        if d == 1:
+            lo, hi = points.min(), points.max()
+            w = np.array([1.0 if hi - q[0] <= q[0] - lo else -1.0])
+            return w, float(np.max(points @ w)), -float(min(hi - q[0], q[0] - lo))
+        hull = ConvexHull(points)
+        s = hull.equations[:, :-1] @ q + hull.equations[:, -1]
+        f = int(np.argmax(s))
+        w = hull.equations[f, :-1] / np.linalg.norm(hull.equations[f, :-1])
+        return w, float(np.max(points @ w)), float(s[f])
+    except (QhullError, ValueError):
+        w = np.zeros(d)
+        w[0] = 1.0
+        return w, float(np.max(points @ w)), 0.0
+
+
+def explore_mean_in_hull(samples: dict[Any, np.ndarray], hull_pts: np.ndarray):
+    """Over candidate sample sets (key -> (R, d) samples), the key whose mean is furthest
+    outside conv(hull_pts) in standard errors. Returns (score, params)."""
+    best = None
+    for key, x in samples.items():
+        m = x.mean(axis=0)
+        w, h, sd = hull_direction(hull_pts, m)
+        v = x @ w
+        se = float(v.std(ddof=1) / math.sqrt(v.size)) if v.size > 1 else math.inf
+        score = (float(v.mean()) - h) / se if se > 0 else (math.inf if v.mean() > h else -1e9)
+        if best is None or score > best[0]:
+            best = (score, {"key": key, "w": w.tolist(), "h": h, "signed_distance": sd})
+    return best
+
+
+def confirm_mean_in_hull(
+    x: np.ndarray, w: np.ndarray, h: float, alpha: float, what: str, details: dict[str, Any]
+) -> Evidence:
+    """H0: E[x] ∈ conv(A), which implies E[w·x] <= h(w) = max_{a ∈ A} w·a for any fixed w.
+    Refuted iff the one-sided lower confidence bound of E[w·x] exceeds h(w)."""
+    v = np.asarray(x) @ np.asarray(w)
+    m, se, lcb, _ = mean_bounds(v, alpha)
+    mean = np.asarray(x).mean(axis=0)
+    return Evidence(
+        estimate={"mean": mean, "w_mean": m, "se": se},
+        bound={"w_mean_lower": lcb},
+        claimed={"support_h(w)": h},
+        margin=h - lcb,
+        method=(
+            f"one-sided Student t lower bound of E[w·{what}] (CLT) against the support "
+            "function h(w) of conv(x̄₀) in a direction w fixed on independent exploration runs"
+        ),
+        alpha=alpha,
+        n=int(v.size),
+        details={"w": list(map(float, w)), **details},
+    )
