@@ -1,30 +1,75 @@
 """Shared pytest configuration: Hypothesis profiles and the --runslow option.
 
-Profiles: ``fast`` (default; CI), ``thorough`` (``--hypothesis-profile=thorough``). Both are
-derandomized, so every run is deterministic.
+Profiles (the only place example counts are set; tests never fix ``max_examples``):
+
+* ``fast`` (default; CI): 60 examples per property, derandomized (deterministic).
+* ``thorough``: 1,000 examples per property, derandomized.
+* ``search``: randomized (``derandomize=False``), 300 examples per property, no example
+  database. The seed is printed in the pytest header; ``--hypothesis-seed=N`` replays a run
+  exactly (``pytest --hypothesis-profile=search --hypothesis-seed=N``).
+
+Select with ``--hypothesis-profile=NAME`` or the environment variable
+``PPADRC_HYPOTHESIS_PROFILE``. A test whose examples are expensive asks for a fraction of the
+profile's count with :func:`examples` (``@settings(max_examples=examples(0.25))``) instead of a
+fixed number, so every profile still scales it.
 """
 
 import os
+import random
 import sys
 
 import pytest
-from hypothesis import HealthCheck, settings
+from hypothesis import HealthCheck, core, settings
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "tests"))
 
+PROFILE_ENV = "PPADRC_HYPOTHESIS_PROFILE"
+
 _common = dict(
     deadline=None,
-    derandomize=True,
     print_blob=True,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
 )
-settings.register_profile("fast", max_examples=60, **_common)
-settings.register_profile("thorough", max_examples=1000, **_common)
-settings.load_profile(os.environ.get("PPADRC_HYPOTHESIS_PROFILE", "fast"))
+settings.register_profile("fast", max_examples=60, derandomize=True, **_common)
+settings.register_profile("thorough", max_examples=1000, derandomize=True, **_common)
+settings.register_profile(
+    "search", max_examples=300, derandomize=False, database=None, **_common
+)
+settings.load_profile(os.environ.get(PROFILE_ENV, "fast"))
+
+
+def examples(fraction: float) -> int:
+    """``fraction`` of the active profile's ``max_examples`` (at least 1), for tests whose
+    examples are expensive. Evaluated when the test module is imported, i.e. after the profile
+    chosen on the command line has been loaded."""
+    if not 0 < fraction <= 1:
+        raise ValueError(f"fraction must lie in (0, 1]; got {fraction}")
+    return max(1, int(settings().max_examples * fraction))
 
 
 def pytest_addoption(parser):
     parser.addoption("--runslow", action="store_true", default=False, help="run slow checks")
+
+
+@pytest.hookimpl(trylast=True)
+def pytest_configure(config):
+    # after Hypothesis' plugin has loaded --hypothesis-profile / --hypothesis-seed: a randomized
+    # profile without an explicit seed gets a fresh one, fixed for the whole run and printed
+    if not settings().derandomize and core.global_force_seed is None:
+        core.global_force_seed = random.SystemRandom().randrange(2**32)
+
+
+def pytest_report_header(config):
+    s = settings()
+    name = settings.get_current_profile_name()
+    line = f"ppadrc hypothesis profile {name!r}: max_examples={s.max_examples}"
+    if s.derandomize:
+        return line + ", derandomized"
+    seed = core.global_force_seed
+    return (
+        f"{line}, randomized, seed={seed} "
+        f"(replay: --hypothesis-profile={name} --hypothesis-seed={seed})"
+    )
 
 
 def pytest_collection_modifyitems(config, items):

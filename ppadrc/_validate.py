@@ -43,3 +43,10 @@ def as_point_batch(x, name: str = "point_sets") -> np.ndarray:
         bad = np.argwhere(~np.isfinite(arr))[0]
         raise ParameterError(name, f"contains NaN or inf (first at index {tuple(bad)})")
     return np.ascontiguousarray(arr)
+
+
+def check_seed(seed) -> int:
+    """The master seed of a simulation: an int >= 0 (numpy SeedSequence entropy)."""
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise ParameterError("seed", f"must be an int >= 0; got {seed!r}")
+    return int(seed)

@@ -1,17 +1,40 @@
-"""Command-line interface: ``ppadrc --help``. Every command prints JSON to stdout."""
+"""Command-line interface: ``ppadrc --help``. Every command prints JSON to stdout.
+
+Contract: a command's result is one JSON document on stdout, exit code 0. Bad input (including
+bad command-line usage) is one JSON error object ``{"error", "message", "parameter"}`` on
+stderr, exit code 2. Ctrl-C: JSON error, exit 130 (checkpoints kept). A closed stdout (e.g.
+``ppadrc ... | head``) ends quietly with exit code 141 (128 + SIGPIPE), without a traceback.
+
+Each command is one small ``_cmd_*`` function registered on an argparse subparser in
+:func:`build_parser`; it returns the JSON-able result.
+"""
 
 from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
 from collections.abc import Sequence
 
 import numpy as np
 
 from . import __version__
-from .errors import PPADRCError
+from .errors import ParameterError, PPADRCError
 from .io import dumps, load_array
+
+EXIT_BAD_INPUT = 2
+EXIT_INTERRUPTED = 130
+EXIT_BROKEN_PIPE = 141
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with usage errors raised as ParameterError (so they print as JSON, exit 2)."""
+
+    def error(self, message: str):
+        m = re.match(r"argument ([^:]+): ", message)
+        param = m.group(1).split("/")[0].strip() if m else "arguments"
+        raise ParameterError(param, f"{message} ({self.format_usage().strip()})")
 
 
 def _cmd_depth(args: argparse.Namespace) -> dict:
@@ -51,13 +74,16 @@ def _cmd_algorithms(args: argparse.Namespace) -> dict:
 
 
 def _cmd_scenario(args: argparse.Namespace) -> dict:
-    from .scenario import PRESETS, load_scenario
+    from .montecarlo import load_scenario_cli
+    from .scenario import PRESETS
 
     if args.action == "list":
         return {"schema": "ppadrc.scenario_list/v1", "presets": sorted(PRESETS)}
     if not args.name:
-        raise SystemExit("ppadrc scenario show: give a preset NAME or a FILE.json")
-    return load_scenario(args.name).to_json()
+        raise ParameterError(
+            "name", f"ppadrc scenario show needs a preset NAME or a FILE.json; presets: {PRESETS}"
+        )
+    return load_scenario_cli(args.name).to_json()
 
 
 def _cmd_simulate(args: argparse.Namespace) -> dict:
@@ -67,7 +93,7 @@ def _cmd_simulate(args: argparse.Namespace) -> dict:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
+    p = _Parser(
         prog="ppadrc",
         description="PP-ADRC reference implementation and verification suite (JSON output).",
     )
@@ -102,15 +128,19 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument(
         "--workers",
         type=int,
-        default=min(2, os.cpu_count() or 1),
-        help="worker processes (results are identical for any number)",
+        default=None,
+        help="worker processes (default: montecarlo.default_workers() = min(2, CPUs); "
+        "results are identical for any number)",
     )
-    m.add_argument("--chunk", type=int, default=50, help="runs per checkpointed chunk")
+    m.add_argument(
+        "--chunk", type=int, default=None, help="runs per checkpointed chunk (default: 50)"
+    )
     m.add_argument(
         "--record-every",
         type=int,
         default=0,
-        help="also store transcripts of the first --record-runs runs, every k-th iteration",
+        help="also store transcripts of the first --record-runs runs, every k-th iteration "
+        "(k >= 1; 0: none)",
     )
     m.add_argument("--record-runs", type=int, default=5)
     m.add_argument(
@@ -123,23 +153,40 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
+def _silence_stdout() -> None:
+    """Point stdout at /dev/null so the interpreter's final flush cannot fail again."""
     try:
+        fd = sys.stdout.fileno()
+    except (AttributeError, OSError, ValueError):
+        return
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, fd)
+    os.close(devnull)
+
+
+def _run(argv: Sequence[str] | None) -> int:
+    try:
+        args = build_parser().parse_args(argv)
         out = args.func(args)
     except PPADRCError as exc:
-        print(dumps({"error": type(exc).__name__, "message": str(exc)}), file=sys.stderr)
-        return 2
+        print(dumps(exc.to_json()), file=sys.stderr)
+        return EXIT_BAD_INPUT
     except KeyboardInterrupt:
-        print(
-            dumps({"error": "KeyboardInterrupt", "message": "interrupted; checkpoint kept"}),
-            file=sys.stderr,
-        )
-        return 130
+        msg = {"error": "KeyboardInterrupt", "message": "interrupted; checkpoint kept"}
+        print(dumps(msg), file=sys.stderr)
+        return EXIT_INTERRUPTED
     np.set_printoptions(precision=17)
-    print(dumps(out))
+    sys.stdout.write(dumps(out) + "\n")
+    sys.stdout.flush()
     return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    try:
+        return _run(argv)
+    except BrokenPipeError:
+        _silence_stdout()
+        return EXIT_BROKEN_PIPE
 
 
 if __name__ == "__main__":

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from ._validate import check_seed
 from .errors import DegenerateInputError, ParameterError
 from .faults import draw_fault_randomness, faulty_message, strategy_arrays
 from .geometry.kernels import centerpoint_2d, centerpoint_3d
@@ -32,6 +33,11 @@ from .network.from_scenario import build_graphs, check_hypotheses, graph_is_rand
 from .scenario import Scenario
 
 STREAMS = ("graph", "noise", "faults", "steps")
+
+#: Version of the results: bump whenever a change makes any run (scenario, seed, run index)
+#: produce different bits (kernel, random draws, fault rules, centerpoint kernels). Checkpoints
+#: record it (``ppadrc.montecarlo``), so a resume never mixes results of different versions.
+KERNEL_VERSION = 1
 
 #: A centerpoint whose real depth region contains no floating-point point is accepted only
 #: within this distance of the region, relative to the set's largest |coordinate| (2**-40,
@@ -48,9 +54,10 @@ def noise_sd(sc: Scenario) -> np.ndarray:
 
 def run_streams(seed: int, run: int) -> dict[str, np.random.Generator]:
     """The independent RNG streams of one run (a pure function of seed and run index)."""
-    if not (isinstance(seed, int | np.integer) and seed >= 0):
-        raise ParameterError("seed", f"must be an int >= 0; got {seed!r}")
-    ss = np.random.SeedSequence(int(seed), spawn_key=(int(run),))
+    seed = check_seed(seed)
+    if isinstance(run, bool) or not isinstance(run, int | np.integer) or run < 0:
+        raise ParameterError("run_index", f"must be an int >= 0; got {run!r}")
+    ss = np.random.SeedSequence(seed, spawn_key=(int(run),))
     return {name: np.random.default_rng(c) for name, c in zip(STREAMS, ss.spawn(len(STREAMS)))}
 
 
@@ -307,7 +314,8 @@ def _check_supported(sc: Scenario) -> None:
     if sc.centerpoint != alg:
         raise ParameterError(
             "centerpoint",
-            f"the dynamics kernel runs {alg!r} for d = {sc.dimension}; got {sc.centerpoint!r}",
+            f"the dynamics kernel runs {alg!r} for d = {sc.dimension}; got {sc.centerpoint!r} "
+            f'(set "centerpoint": "{alg}" in the scenario)',
         )
 
 

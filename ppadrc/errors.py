@@ -1,22 +1,58 @@
-"""Exceptions raised by ppadrc. Every error names the offending parameter."""
+"""Exceptions raised by ppadrc. Every error names the offending parameter where there is one.
+
+Contract shared by all of them (:class:`PPADRCError`):
+
+* ``str(exc)`` is the full message, ``exc.parameter`` the parameter it names (or None);
+* they survive pickling with message, ``parameter`` and every other attribute (e.g.
+  ``DegenerateInputError.point_set``), so an error raised in a worker process of
+  :func:`ppadrc.montecarlo.simulate` reaches the parent intact;
+* ``exc.to_json()`` is the JSON error object the CLI prints on stderr (exit code 2).
+"""
 
 from __future__ import annotations
 
+import re
+from typing import Any
+
+#: "name: message" -- the convention for messages that name a parameter
+_NAMED = re.compile(r"^([A-Za-z_][A-Za-z0-9_.\[\]]*): ")
+
+
+def _restore(cls: type, message: str, state: dict[str, Any]) -> PPADRCError:
+    """Unpickle without calling ``__init__`` (whose signature differs between subclasses)."""
+    obj = cls.__new__(cls)
+    Exception.__init__(obj, message)
+    obj.__dict__.update(state)
+    return obj
+
 
 class PPADRCError(Exception):
-    """Base class of all ppadrc errors."""
+    """Base class of all ppadrc errors. ``parameter``: the offending parameter, or None."""
+
+    def __init__(self, message: str = "", *, parameter: str | None = None):
+        super().__init__(message)
+        self.parameter = parameter
+
+    def __reduce__(self):
+        return (_restore, (type(self), str(self), dict(self.__dict__)))
+
+    def to_json(self) -> dict[str, Any]:
+        """``{"error": class name, "message": str(self), "parameter": ...}`` (plain JSON)."""
+        out: dict[str, Any] = {"error": type(self).__name__, "message": str(self)}
+        out["parameter"] = getattr(self, "parameter", None)
+        return out
 
 
 class ParameterError(PPADRCError, ValueError):
     """A parameter is outside the paper's constraints or malformed.
 
     ``parameter`` names the offending parameter (code name, with the paper's symbol in the
-    message where there is one).
+    message where there is one); ``str(exc)`` is ``"<parameter>: <message>"``.
     """
 
     def __init__(self, parameter: str, message: str):
-        self.parameter = parameter
-        super().__init__(f"{parameter}: {message}")
+        super().__init__(f"{parameter}: {message}", parameter=parameter)
+        self.message = message
 
 
 class DegenerateInputError(PPADRCError, ValueError):
@@ -28,4 +64,12 @@ class DegenerateInputError(PPADRCError, ValueError):
 
 class HypothesisViolation(PPADRCError):
     """A scenario violates a hypothesis of the paper (e.g. too many faulty in-neighbours for
-    the centerpoint algorithm's depth guarantee) and ``allow_violations`` was not set."""
+    the centerpoint algorithm's depth guarantee) and ``allow_violations`` was not set.
+
+    ``parameter`` is given explicitly or read from a ``"<parameter>: ..."`` message prefix."""
+
+    def __init__(self, message: str = "", *, parameter: str | None = None):
+        if parameter is None:
+            m = _NAMED.match(message)
+            parameter = m.group(1) if m else None
+        super().__init__(message, parameter=parameter)

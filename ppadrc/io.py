@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import os
 import tempfile
 from pathlib import Path
@@ -32,25 +33,47 @@ def load_array(path: str | os.PathLike, name: str = "array") -> np.ndarray:
     return np.asarray(arr, dtype=np.float64)
 
 
-def to_jsonable(obj: Any) -> Any:
-    """Convert numpy scalars/arrays (recursively) to plain JSON types."""
+class NonFiniteJSONError(ValueError):
+    """A NaN or ±inf reached :func:`dumps`: strict JSON has no such values. Convert the value
+    explicitly (e.g. :func:`finite_or_null` plus a note saying what null means)."""
+
+
+def finite_or_null(x: Any) -> float | None:
+    """``float(x)`` if finite, else None: the explicit conversion for JSON (strict JSON has no
+    NaN/Infinity). Use it where a non-finite value is meaningful and document what null means."""
+    v = float(x)
+    return v if math.isfinite(v) else None
+
+
+def to_jsonable(obj: Any, _path: str = "$") -> Any:
+    """Convert numpy scalars/arrays (recursively) to plain JSON types.
+
+    Raises :class:`NonFiniteJSONError` naming the path (e.g. ``$.rho``) of the first NaN/±inf:
+    a non-finite float is never written silently."""
     if isinstance(obj, dict):
-        return {str(k): to_jsonable(v) for k, v in obj.items()}
+        return {str(k): to_jsonable(v, f"{_path}.{k}") for k, v in obj.items()}
     if isinstance(obj, list | tuple):
-        return [to_jsonable(v) for v in obj]
+        return [to_jsonable(v, f"{_path}[{i}]") for i, v in enumerate(obj)]
     if isinstance(obj, np.ndarray):
-        return to_jsonable(obj.tolist())
-    if isinstance(obj, np.bool_):
+        return to_jsonable(obj.tolist(), _path)
+    if isinstance(obj, bool | np.bool_):
         return bool(obj)
-    if isinstance(obj, np.integer):
+    if isinstance(obj, int | np.integer):
         return int(obj)
-    if isinstance(obj, np.floating):
-        return float(obj)
+    if isinstance(obj, float | np.floating):
+        v = float(obj)
+        if not math.isfinite(v):
+            raise NonFiniteJSONError(
+                f"{_path}: {v!r} is not valid JSON; convert it explicitly (finite_or_null)"
+            )
+        return v
     return obj
 
 
 def dumps(obj: Any) -> str:
-    return json.dumps(to_jsonable(obj), indent=2, allow_nan=True)
+    """Strict JSON text of ``obj`` (``allow_nan=False``; NaN/±inf raise
+    :class:`NonFiniteJSONError` naming where they are)."""
+    return json.dumps(to_jsonable(obj), indent=2, allow_nan=False)
 
 
 def atomic_write_text(path: str | os.PathLike, text: str) -> None:

@@ -3,12 +3,22 @@
 Each run depends only on (scenario, seed, run index) (see ``dynamics``), so chunks can be
 computed in any order by any number of worker processes and assembled bit-identically. Completed
 chunks are written atomically to ``DIR/.checkpoint/``; an interrupted ``ppadrc simulate``
-(Ctrl-C, crash) resumes from them when re-run with the same arguments, and the final
-``DIR/final_values.npz`` / ``DIR/summary.json`` are written only when every run is done.
+(Ctrl-C, crash, an error in one chunk) resumes from them when re-run with the same arguments, and
+the final ``DIR/final_values.npz`` / ``DIR/summary.json`` are written only when every run is done.
+
+The checkpoint manifest records what produced the chunks: scenario digest, seed, chunk size,
+number of runs, the ppadrc and numpy versions, :data:`ppadrc.dynamics.KERNEL_VERSION` and a digest
+of the source of the modules that determine results (:func:`code_digest`). Resuming with any of
+them different is a :class:`~ppadrc.errors.ParameterError` naming ``out``; nothing is
+overwritten, so results of different code are never mixed.
+
+Defaults (the single source for the library and the CLI): ``workers`` = :func:`default_workers`
+(min(2, CPU count)); ``chunk`` = :data:`DEFAULT_CHUNK`. Results are identical for any value.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import sys
@@ -19,13 +29,43 @@ from typing import Any
 
 import numpy as np
 
-from . import dynamics
+from . import __version__, dynamics
+from ._validate import check_seed
 from .errors import ParameterError
-from .io import atomic_savez, atomic_write_text, dumps
+from .io import atomic_savez, atomic_write_text, dumps, finite_or_null
 from .scenario import Scenario, load_scenario
 
 SUMMARY_SCHEMA = "ppadrc.simulate_summary/v1"
-CHECKPOINT_SCHEMA = "ppadrc.checkpoint/v1"
+CHECKPOINT_SCHEMA = "ppadrc.checkpoint/v2"
+
+#: runs per checkpointed chunk (library and CLI default)
+DEFAULT_CHUNK = 50
+
+#: the modules whose source determines a run's results (see :func:`code_digest`)
+RESULT_SOURCES = (
+    "dynamics.py",
+    "faults.py",
+    "scenario.py",
+    "_validate.py",
+    "network/*.py",
+    "geometry/*.py",
+)
+
+
+def default_workers() -> int:
+    """Default number of worker processes of :func:`simulate` and ``ppadrc simulate``:
+    min(2, CPU count). Results do not depend on it."""
+    return min(2, os.cpu_count() or 1)
+
+
+def code_digest() -> str:
+    """SHA-256 (16 hex digits) of the source files in :data:`RESULT_SOURCES`."""
+    root = Path(__file__).resolve().parent
+    h = hashlib.sha256()
+    for pattern in RESULT_SOURCES:
+        for f in sorted(root.glob(pattern)):
+            h.update(str(f.relative_to(root)).encode() + b"\0" + f.read_bytes() + b"\0")
+    return h.hexdigest()[:16]
 
 
 class Progress:
@@ -67,19 +107,24 @@ def simulate(
     *,
     runs: int,
     seed: int = 0,
-    workers: int = 1,
-    chunk: int = 50,
+    workers: int | None = None,
+    chunk: int | None = None,
     checkpoint_dir: str | os.PathLike | None = None,
     progress: bool = False,
 ) -> dict[str, np.ndarray]:
     """Final values of ``runs`` runs: dict with ``finals`` (R, n̄, d), ``n_approx`` (R,),
-    ``max_violation`` (R,). Bit-identical for any ``workers``/``chunk``."""
-    if runs < 1:
-        raise ParameterError("runs", f"must be >= 1; got {runs}")
-    if workers < 1:
-        raise ParameterError("workers", f"must be >= 1; got {workers}")
-    if chunk < 1:
-        raise ParameterError("chunk", f"must be >= 1; got {chunk}")
+    ``max_violation`` (R,). Bit-identical for any ``workers``/``chunk``.
+
+    workers: worker processes (None: :func:`default_workers`); at most one per chunk, and a
+    single chunk runs in this process. chunk: runs per chunk (None: :data:`DEFAULT_CHUNK`).
+    An error in a chunk (ParameterError, HypothesisViolation, DegenerateInputError) is raised
+    here unchanged, after the chunks that completed have been stored in the checkpoint."""
+    seed = check_seed(seed)
+    workers = default_workers() if workers is None else workers
+    chunk = DEFAULT_CHUNK if chunk is None else chunk
+    for name, v in (("runs", runs), ("workers", workers), ("chunk", chunk)):
+        if not isinstance(v, int | np.integer) or isinstance(v, bool) or v < 1:
+            raise ParameterError(name, f"must be an int >= 1; got {v!r}")
     # hypotheses of shared (non-random) graphs are checked once, here, before any work
     if not dynamics.graph_is_random(sc):
         dynamics.check_hypotheses(sc, dynamics.build_graphs(sc))
@@ -102,40 +147,79 @@ def simulate(
         bar.update(stop - start)
 
     data = sc.to_json()
-    if workers == 1:
+    workers = min(workers, len(todo))
+    if workers <= 1:
         for a, b in todo:
             store(*_chunk_worker((data, seed, a, b)))
     else:
-        with ProcessPoolExecutor(max_workers=workers) as ex:
-            pending = {ex.submit(_chunk_worker, (data, seed, a, b)) for a, b in todo}
-            try:
-                while pending:
-                    done, pending = wait(pending, return_when=FIRST_COMPLETED)
-                    for fut in done:
-                        store(*fut.result())
-            except BaseException:
-                for fut in pending:
-                    fut.cancel()
-                raise
+        _run_pool(workers, [(data, seed, a, b) for a, b in todo], store)
     return {"finals": finals, "n_approx": n_approx, "max_violation": viol}
 
 
-def _load_checkpoint(ck: Path, sc, seed, chunk, todo, finals, n_approx, viol):
-    manifest = {
+def _run_pool(workers: int, jobs: list, store) -> None:
+    """Run the chunk jobs in a process pool, storing each result as it arrives. On the first
+    failed chunk: cancel what has not started, store the chunks still running that succeed,
+    then re-raise the error of the failed chunk with the lowest start (unchanged: errors
+    pickle intact, see ``ppadrc.errors``). Ctrl-C cancels and re-raises at once."""
+    with ProcessPoolExecutor(max_workers=workers) as ex:
+        futs = {ex.submit(_chunk_worker, job): job[2] for job in jobs}
+        pending = set(futs)
+        failed: list[tuple[int, BaseException]] = []
+        try:
+            while pending:
+                done, pending = wait(pending, return_when=FIRST_COMPLETED)
+                for fut in sorted(done, key=futs.__getitem__):
+                    if fut.cancelled():
+                        continue
+                    exc = fut.exception()
+                    if exc is None:
+                        store(*fut.result())
+                    else:
+                        failed.append((futs[fut], exc))
+                if failed:
+                    pending = {f for f in pending if not f.cancel()}
+        except BaseException:
+            for fut in pending:
+                fut.cancel()
+            raise
+        if failed:
+            raise min(failed, key=lambda e: e[0])[1]
+
+
+def checkpoint_manifest(sc: Scenario, seed: int, chunk: int, runs: int) -> dict[str, Any]:
+    """What a checkpoint must match to be resumed (see the module docstring)."""
+    return {
         "schema": CHECKPOINT_SCHEMA,
         "scenario_digest": sc.digest(),
-        "seed": seed,
-        "chunk": chunk,
-        "runs": finals.shape[0],
+        "seed": int(seed),
+        "chunk": int(chunk),
+        "runs": int(runs),
+        "ppadrc_version": __version__,
+        "kernel_version": dynamics.KERNEL_VERSION,
+        "numpy_version": np.__version__,
+        "code_digest": code_digest(),
     }
+
+
+def _load_checkpoint(ck: Path, sc, seed, chunk, todo, finals, n_approx, viol):
+    manifest = checkpoint_manifest(sc, seed, chunk, finals.shape[0])
     mpath = ck / "manifest.json"
     if mpath.exists():
-        old = json.loads(mpath.read_text())
+        try:
+            old = json.loads(mpath.read_text())
+        except (OSError, json.JSONDecodeError) as exc:
+            raise ParameterError("out", f"{mpath} is not a readable checkpoint ({exc})") from None
         if old != manifest:
+            diff = {
+                k: {"checkpoint": old.get(k) if isinstance(old, dict) else None, "now": v}
+                for k, v in manifest.items()
+                if not isinstance(old, dict) or old.get(k) != v
+            }
             raise ParameterError(
                 "out",
-                f"{ck} holds a checkpoint of a different simulation ({old}); use another "
-                "--out directory or delete it",
+                f"{ck} holds a checkpoint of a different simulation or of different code "
+                f"(differs in {diff}); resuming would mix results. Use another --out "
+                "directory or delete that checkpoint; nothing was overwritten",
             )
     else:
         atomic_write_text(mpath, dumps(manifest))
@@ -178,9 +262,33 @@ def summarize(sc: Scenario, finals: np.ndarray) -> dict[str, Any]:
     }
 
 
+def load_scenario_cli(name_or_path: str) -> Scenario:
+    """:func:`ppadrc.scenario.load_scenario` for the CLI: a scenario file of dimension d whose
+    ``centerpoint`` is missing and whose default does not support d gets an error saying which
+    algorithm to set (the dynamics runs ``KERNEL_ALGORITHM[d]``)."""
+    try:
+        return load_scenario(name_or_path)
+    except ParameterError as exc:
+        if exc.parameter != "centerpoint":
+            raise
+        try:
+            data = json.loads(Path(name_or_path).read_text())
+            d = int(data["dimension"])
+        except Exception:  # noqa: BLE001 - no better hint possible; report the original
+            raise exc from None
+        alg = dynamics.KERNEL_ALGORITHM.get(d)
+        if "centerpoint" in data or alg is None:
+            raise
+        raise ParameterError(
+            "centerpoint",
+            f'{exc.message} -- the scenario {name_or_path} has no "centerpoint" and the '
+            f'default does not support d = {d}; set "centerpoint": "{alg}"',
+        ) from None
+
+
 def simulate_cli(args) -> dict[str, Any]:
     """``ppadrc simulate``: writes DIR/final_values.npz and DIR/summary.json; returns summary."""
-    sc = load_scenario(args.scenario)
+    sc = load_scenario_cli(args.scenario)
     changes = {}
     if args.iterations is not None:
         changes["iterations"] = args.iterations
@@ -189,6 +297,15 @@ def simulate_cli(args) -> dict[str, Any]:
     if changes:
         sc = sc.replace(**changes)
     runs = args.runs if args.runs is not None else sc.runs
+    workers = default_workers() if args.workers is None else args.workers
+    chunk = DEFAULT_CHUNK if args.chunk is None else args.chunk
+    if args.record_every < 0:
+        raise ParameterError(
+            "record_every",
+            f"--record-every must be >= 0 (0: no transcripts); got {args.record_every}",
+        )
+    if args.record_runs < 1:
+        raise ParameterError("record_runs", f"--record-runs must be >= 1; got {args.record_runs}")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
@@ -196,8 +313,8 @@ def simulate_cli(args) -> dict[str, Any]:
         sc,
         runs=runs,
         seed=args.seed,
-        workers=args.workers,
-        chunk=args.chunk,
+        workers=workers,
+        chunk=chunk,
         checkpoint_dir=out / ".checkpoint",
         progress=not args.no_progress,
     )
@@ -221,9 +338,9 @@ def simulate_cli(args) -> dict[str, Any]:
         "seed": args.seed,
         "runs": runs,
         "iterations": sc.iterations,
-        "workers": args.workers,
+        "workers": workers,
         "wall_time_s": wall,
-        "rho": sc.rho(),
+        "rho": finite_or_null(sc.rho()),
         "rounding_level_centerpoints": {
             "count": int(res["n_approx"].sum()),
             "runs_affected": int((res["n_approx"] > 0).sum()),
@@ -232,6 +349,11 @@ def simulate_cli(args) -> dict[str, Any]:
         },
         "files": {"final_values": str(out / "final_values.npz")},
     }
+    if summary["rho"] is None:
+        summary["rho_note"] = (
+            "null: ρ = nυ²/(2λ²[υ² − (1−γ_l)²]) is infinite here (λ = 0, no noise, or "
+            "υ² <= (1−γ_l)²)"
+        )
     summary.update(summarize(sc, res["finals"]))
     atomic_write_text(out / "summary.json", dumps(summary))
     # the run is complete: the checkpoint is no longer needed

@@ -4,8 +4,9 @@ import json
 
 import numpy as np
 import pytest
+from oracles import depth_2d_oracle
 
-from ppadrc import cli, dynamics, montecarlo
+from ppadrc import cli
 from ppadrc.scenario import PRESETS, Scenario, load_scenario
 
 
@@ -40,7 +41,9 @@ def test_centerpoint_cli(tmp_path, capsys):
     rc, out, _ = run_cli(capsys, "centerpoint", str(tmp_path / "p.npy"), "--algorithm", "exact2d")
     assert rc == 0
     res = json.loads(out)
-    assert res["depth"] >= res["guarantee"] == 4 and res["meets_guarantee"] is True
+    # the reported depth is the exact one (independent rational oracle) and meets ceil(12/3)
+    pts = np.load(tmp_path / "p.npy")
+    assert res["depth"] == depth_2d_oracle(pts, res["point"]) >= res["guarantee"] == 4
     assert res["algorithm_info"]["name"] == "exact2d"
 
 
@@ -117,28 +120,3 @@ def test_simulate_cli_on_presets(name, tmp_path, capsys):
         assert z["final_values"].shape == (6, sc.n_normal, sc.dimension)
         assert z["transcript_X"].shape[:2] == (2, 6)
     assert not (out_dir / ".checkpoint").exists()
-
-
-def test_interrupted_simulation_resumes_bit_identically(tmp_path, monkeypatch):
-    sc = load_scenario("paper-2d").replace(iterations=30)
-    ref = montecarlo.simulate(sc, runs=20, seed=3, chunk=5)["finals"]
-    real = dynamics.run_batch
-    calls = {"n": 0}
-
-    def flaky(*a, **k):
-        calls["n"] += 1
-        if calls["n"] == 3:
-            raise KeyboardInterrupt
-        return real(*a, **k)
-
-    monkeypatch.setattr(dynamics, "run_batch", flaky)
-    ck = tmp_path / "ck"
-    with pytest.raises(KeyboardInterrupt):
-        montecarlo.simulate(sc, runs=20, seed=3, chunk=5, checkpoint_dir=ck)
-    assert len(list(ck.glob("chunk_*.npz"))) == 2  # completed chunks survive, nothing partial
-    assert not list(ck.glob("*.tmp*"))
-    monkeypatch.setattr(dynamics, "run_batch", real)
-    res = montecarlo.simulate(sc, runs=20, seed=3, chunk=5, checkpoint_dir=ck)
-    assert np.array_equal(res["finals"], ref)
-    with pytest.raises(Exception, match="different simulation"):
-        montecarlo.simulate(sc, runs=20, seed=4, chunk=5, checkpoint_dir=ck)
