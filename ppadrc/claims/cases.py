@@ -198,3 +198,23 @@ def point_set_cases(alg):
         st.sampled_from(dims).flatmap(lambda d: point_sets(d=d, n_min=d + 1, n_max=n_max)),
         st.integers(0, 2**16),
     )
+
+
+# -- Lemma 1: received sets on a small integer grid -------------------------------------------
+
+
+@st.composite
+def received_set_cases(draw):
+    """A normal agent's received set: normal in-neighbours' states and faulty messages on a
+    small integer grid (exactly representable, so exact degeneracies appear), with
+    n_f (d + 1) < |N_i^in|."""
+    d = draw(st.sampled_from([2, 2, 3]))
+    n_n = draw(st.integers(d + 1, 7))
+    f_max = max(0, (n_n - 1) // d)
+    n_f = draw(st.integers(0, f_max))
+    pt = st.lists(st.integers(-3, 3).map(float), min_size=d, max_size=d)
+    return {
+        "kind": "received",
+        "normal": draw(st.lists(pt, min_size=n_n, max_size=n_n)),
+        "faulty": draw(st.lists(pt, min_size=n_f, max_size=n_f)),
+    }

@@ -60,3 +60,69 @@ def convex_weights_margin(Y: np.ndarray, s: np.ndarray) -> tuple[float, list[flo
     if res.status != 0:
         return 0.0, None  # on the boundary to LP accuracy, not certified outside
     return float(res.x[-1]), None
+
+
+def _exact_hyperplane(V: list[list[Fraction]]) -> tuple[list[Fraction], Fraction] | None:
+    """(n, c) with n·v = c for the d affinely independent points V (exact), or None."""
+    d = len(V[0])
+    rows = [[V[i][k] - V[0][k] for k in range(d)] for i in range(1, d)]
+    # null space of the (d-1) x d matrix by exact Gaussian elimination
+    m = [r[:] for r in rows]
+    piv_cols, r = [], 0
+    for c in range(d):
+        p = next((i for i in range(r, len(m)) if m[i][c] != 0), None)
+        if p is None:
+            continue
+        m[r], m[p] = m[p], m[r]
+        inv = 1 / m[r][c]
+        m[r] = [v * inv for v in m[r]]
+        for i in range(len(m)):
+            if i != r and m[i][c] != 0:
+                f = m[i][c]
+                m[i] = [a - f * b for a, b in zip(m[i], m[r])]
+        piv_cols.append(c)
+        r += 1
+    free = [c for c in range(d) if c not in piv_cols]
+    if len(free) != 1:
+        return None
+    n = [Fraction(0)] * d
+    n[free[0]] = Fraction(1)
+    for i, c in enumerate(piv_cols):
+        n[c] = -m[i][free[0]]
+    return n, sum(a * b for a, b in zip(n, V[0]))
+
+
+def boundary_certificate(Y: np.ndarray, s: np.ndarray) -> dict | None:
+    """An exact certificate that s lies on the relative boundary of conv(Y) (so some convex
+    weight a_j must be 0): a facet hyperplane n·x = c of a full-dimensional conv(Y), verified in
+    rational arithmetic, with n·s = c, n·y <= c for all y, and n·y < c for some y. None if no
+    such facet is found (s interior, or the hull is lower-dimensional)."""
+    from scipy.spatial import ConvexHull, QhullError
+
+    Y = np.asarray(Y, dtype=np.float64)
+    k, d = Y.shape
+    if k <= d:
+        return None
+    try:
+        hull = ConvexHull(Y)
+    except (QhullError, ValueError):
+        return None
+    Yq = [[Fraction(float(v)) for v in y] for y in Y]
+    sq = [Fraction(float(v)) for v in s]
+    for simplex in hull.simplices:
+        hp = _exact_hyperplane([Yq[j] for j in simplex])
+        if hp is None:
+            continue
+        n, c = hp
+        if sum(a * b for a, b in zip(n, sq)) != c:
+            continue
+        vals = [sum(a * b for a, b in zip(n, y)) for y in Yq]
+        if all(v <= c for v in vals) or all(v >= c for v in vals):
+            strict = [j for j, v in enumerate(vals) if v != c]
+            if strict:
+                return {
+                    "facet": [int(j) for j in simplex],
+                    "zero_weight_points": strict,
+                    "normal": [str(a) for a in n],
+                }
+    return None

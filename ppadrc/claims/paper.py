@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from hypothesis.strategies import one_of as st_one_of
 
 from ..geometry.hull import (
     boundary_hausdorff_distance,
@@ -107,7 +108,8 @@ class T1Agreement(_ScenarioClaim):
         "a limit cannot be refuted at a finite horizon. Statistic D(t) = max_{i,j} "
         "||x_i(t) - x_j(t)||² (>= each pair's); consistent when the upper confidence bound of "
         "E[D(T)] lies below the lower confidence bound of E[D(T/2)] (still decreasing) or D(T) "
-        "is 0 in every run; otherwise inconclusive"
+        "is 0 in every run or the upper bound is below the rounding floor (2^-40 x the state "
+        "scale, squared); otherwise inconclusive"
     )
 
     def confirm(self, case, params, alpha):
@@ -135,7 +137,12 @@ class T1Agreement(_ScenarioClaim):
             )
         mT, _, _, ucbT = mean_bounds(dT, a2)
         mH, _, lcbH, _ = mean_bounds(dH, a2)
-        decreasing = ucbT < lcbH
+        # at rounding level of the states the limit is reached as far as floating point can tell
+        from ..dynamics import ROUNDING_TOL_REL
+
+        scale = max(1.0, float(np.abs(sc.initial_states).max()), float(np.abs(fT).max()))
+        floor = (ROUNDING_TOL_REL * scale) ** 2
+        decreasing = ucbT < lcbH or ucbT <= floor
         return Evidence(
             estimate={"E[D(T)]": mT, "E[D(T/2)]": mH},
             bound={"upper E[D(T)]": ucbT, "lower E[D(T/2)]": lcbH},
@@ -144,7 +151,12 @@ class T1Agreement(_ScenarioClaim):
             method="one-sided Student t bounds at α/2 each on E[D(T)] and E[D(T/2)]",
             alpha=alpha,
             n=int(dT.size),
-            details={"T": sc.iterations, "T_half": half, "inconclusive": not decreasing},
+            details={
+                "T": sc.iterations,
+                "T_half": half,
+                "rounding_floor": floor,
+                "inconclusive": not decreasing,
+            },
         )
 
     def decide(self, ev):
@@ -170,7 +182,8 @@ class L1(_ScenarioClaim):
         r"$a_{ij}(t)>0$)"
     )
     reading = (
-        "for every (t, i) of the case's confirmation transcripts: s_i(t) is a convex "
+        "for every (t, i), t < 60, of the case's confirmation transcript (and on received sets "
+        "on an integer grid): s_i(t) is a convex "
         "combination of the normal in-neighbours' y_j(t). Non-membership is certified exactly "
         "(a separating direction verified in rational arithmetic); the LP's largest minimum "
         "weight (a_ij > 0 for all j) is reported. Rounding-level centerpoints (engine finding "
@@ -179,41 +192,83 @@ class L1(_ScenarioClaim):
     hypotheses = SCENARIO_HYPS[:2] + (H_NEIGHBOR,)
 
     def check_hypotheses(self, case):
+        if case.get("kind") == "received":
+            nN, nF = len(case["normal"]), len(case["faulty"])
+            d = len(case["normal"][0])
+            ok = nF * (d + 1) < nN + nF
+            return [
+                HypothesisResult("H-graph", ok, f"n_f (d+1) = {nF * (d + 1)} < |N| = {nN + nF}")
+            ]
         return [h for h in scenario_hypotheses(case) if h.id != "H-noise"]
 
-    def confirm(self, case, params, alpha):
-        from .. import dynamics
-        from .exact_hull import convex_weights_margin
+    def strategy(self, profile: str = "ci"):
+        from .cases import received_set_cases, scenario_cases
 
+        return st_one_of(received_set_cases(), scenario_cases(profile))
+
+    def _sets(self, case):
+        """(normal in-neighbours' y_j, s, where) for every checked (t, i); count excluded."""
+        from .. import dynamics
+
+        if case.get("kind") == "received":
+            from ..errors import DegenerateInputError
+            from ..geometry.registry import centerpoint
+
+            Y = np.asarray(case["normal"], dtype=float)
+            F = np.asarray(case["faulty"], dtype=float).reshape(-1, Y.shape[1])
+            alg = "exact2d" if Y.shape[1] == 2 else "exact"
+            try:
+                s = centerpoint(np.vstack([Y, F]), alg).point
+            except DegenerateInputError:
+                return [], 1
+            return [(Y, s, {"set": "received", "algorithm": alg})], 0
         sc = scenario_of(case)
-        runs = int(case.get("transcripts", 2))
         nb = sc.n_normal
-        checked = excluded = 0
-        worst = math.inf
-        cert = None
-        for r in range(runs):
+        out, excluded = [], 0
+        for r in range(int(case.get("transcripts", 1))):
             tr = dynamics.run(sc, int(case["confirm_seed"]), r, record_every=1)
-            for t in range(tr.rounds.size):
+            for t in range(min(tr.rounds.size, int(case.get("max_rounds", 60)))):
                 for i in range(nb):
                     nbrs = np.flatnonzero(tr.adj[t, i, :nb])
                     if not np.isnan(tr.violation[t, i]) or nbrs.size == 0:
                         excluded += 1
                         continue
-                    checked += 1
-                    tau, sep = convex_weights_margin(tr.Y[t, nbrs], tr.S[t, i])
-                    worst = min(worst, tau)
-                    if sep is not None and cert is None:
-                        cert = {"run": r, "t": t, "i": i, "separating_w": sep}
+                    out.append((tr.Y[t, nbrs], tr.S[t, i], {"run": r, "t": t, "i": i}))
+        return out, excluded
+
+    def confirm(self, case, params, alpha):
+        from .exact_hull import boundary_certificate, convex_weights_margin
+
+        sets, excluded = self._sets(case)
+        worst = math.inf
+        cert = None
+        for Y, s, where in sets:
+            tau, sep = convex_weights_margin(Y, s)
+            worst = min(worst, tau)
+            if sep is not None:
+                cert = {**where, "kind": "outside", "separating_w": sep}
+                break
+            if tau <= 1e-9:
+                b = boundary_certificate(Y, s)
+                if b is not None:
+                    cert = {
+                        **where,
+                        "kind": "zero weight (s on a facet)",
+                        **b,
+                        "s": [float(v) for v in s],
+                        "Y": Y.tolist(),
+                    }
+                    break
         margin = -1.0 if cert else (worst if math.isfinite(worst) else 0.0)
         return Evidence(
             estimate={"min_weight_lp": worst if math.isfinite(worst) else None},
-            bound={"certified_outside": cert is not None},
-            claimed={"s_i(t) in conv{y_j}": True},
+            bound={"certified": cert is not None},
+            claimed={"a_ij(t) > 0, sum = 1": True},
             margin=margin,
-            method="LP weights; exact rational separation certificate for non-membership",
+            method="LP weights; exact rational certificates (separation, or s on a facet)",
             alpha=0.0,
-            n=checked,
-            details={"runs": runs, "excluded_rounding_level": excluded, "certificate": cert},
+            n=len(sets),
+            details={"excluded_rounding_level": excluded, "certificate": cert},
         )
 
 
@@ -622,7 +677,11 @@ class L6(Claim):
 
     def check_hypotheses(self, case):
         ok = case["lam"] > 0 and case["ell"] > 0 and case["gamma_l"] > 1 - case["ups"]
-        return [HypothesisResult("H-step", bool(ok), str(case))]
+        detail = (
+            f"λ = {case['lam']}, ℓ = {case['ell']}, "
+            f"γ_l = {case['gamma_l']} > 1 - υ = {1 - case['ups']:.6g}"
+        )
+        return [HypothesisResult("H-step", bool(ok), detail)]
 
     def explore(self, case):
         return self._ratio(case), {}
@@ -662,6 +721,7 @@ class DepthGuarantee(Claim):
         from ..geometry.registry import get_algorithm
 
         self.alg = get_algorithm(algorithm)
+        self.monte_carlo = self.alg.probability is not None
         self.id = f"depth/{algorithm}"
         self.statement = f"{algorithm}: depth >= {self.alg.guarantee_text}"
         if self.alg.probability is not None:

@@ -1,0 +1,98 @@
+"""``ppadrc verify`` and ``ppadrc replay`` (registered by :func:`add_parsers`)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+from ..errors import ParameterError
+
+
+def _cmd_verify(args: argparse.Namespace) -> dict[str, Any]:
+    from .verify import verdict_text, verify
+
+    if args.seed < 0:
+        raise ParameterError("seed", f"must be >= 0; got {args.seed}")
+    table = verify(
+        args.claims,
+        profile=args.profile,
+        seed=args.seed,
+        fresh=args.fresh,
+        scenario=args.scenario,
+        out=args.out,
+        alpha=args.alpha,
+        stored_dir=args.counterexamples,
+        progress=not args.no_progress,
+    )
+    if args.store:
+        _store(table)
+    if args.readme:
+        from .readme import update_readme
+
+        update_readme(args.readme, table)
+    if not args.json:
+        print(verdict_text(table), file=sys.stderr)
+    return table
+
+
+def _store(table: dict[str, Any]) -> None:
+    """Copy the reports of refuted claims to ``counterexamples/`` (JSON + Markdown)."""
+    import json
+    from pathlib import Path
+
+    from .report import load_report, write_report
+
+    dest = Path("counterexamples")
+    for row in table["rows"]:
+        if row["verdict"] == "refuted" and row["report"]:
+            rep = load_report(row["report"])
+            write_report(rep, dest / Path(row["report"]).name)
+    (dest / "README.md").parent.mkdir(exist_ok=True)
+    json.dumps(table)  # table is JSON-able (checked)
+
+
+def _cmd_replay(args: argparse.Namespace) -> dict[str, Any]:
+    from .report import load_report, replay
+
+    rep = load_report(args.report)
+    res = replay(rep)
+    res["report"] = args.report
+    if not res["reproduced"]:
+        res["exit_code"] = 1
+    return res
+
+
+def add_parsers(sub: argparse._SubParsersAction) -> None:
+    v = sub.add_parser(
+        "verify",
+        help="check the paper's claims: search, confirm on fresh seeds, verdict table, reports",
+        description=(
+            "Run every claim (or --claims) on generated inputs (or on --scenario), confirm the "
+            "most violating candidate on fresh seeds with the run's error rate split over the "
+            "Monte Carlo claims, print the verdict table and write ppadrc.report/v1 reports. "
+            "Exit 0 unless the suite itself broke; verdicts are data, not exit codes."
+        ),
+    )
+    v.add_argument("--claims", default=None, help="comma-separated claim ids (default: all)")
+    v.add_argument("--scenario", default=None, help="check on this preset NAME or FILE.json")
+    v.add_argument("--profile", default="ci", choices=["tiny", "ci", "thorough"])
+    v.add_argument("--seed", type=int, default=0, help="seed of the search and confirmations")
+    v.add_argument("--alpha", type=float, default=0.01, help="error rate over the whole run")
+    v.add_argument("--fresh", action="store_true", help="ignore stored examples and the DB")
+    v.add_argument("--json", action="store_true", help="JSON table only (no text table)")
+    v.add_argument("--out", default="out/verify", help="directory for reports")
+    v.add_argument(
+        "--counterexamples", default="counterexamples", help="stored reports used as candidates"
+    )
+    v.add_argument("--store", action="store_true", help="copy refuted reports to counterexamples/")
+    v.add_argument("--readme", default=None, help="update the verdict table in this README")
+    v.add_argument("--no-progress", action="store_true")
+    v.set_defaults(func=_cmd_verify)
+
+    r = sub.add_parser(
+        "replay",
+        help="re-run a report; exit 0 if its evidence is reproduced bit for bit, 1 if not",
+    )
+    r.add_argument("report", help="a ppadrc.report/v1 JSON file")
+    r.set_defaults(func=_cmd_replay)

@@ -1,0 +1,17 @@
+"""Property check of L1 (Lemma 1, ``ltv``):
+s_i(t) is a convex combination of the normal in-neighbours' y_j(t) with a_ij(t) > 0.
+"""
+
+from _pins import pinned
+from hypothesis import given
+
+from ppadrc.claims.registry import get_claim
+from ppadrc.testing.assertions import check_claim
+
+CLAIM = get_claim("L1")
+
+
+@pinned("L1")
+@given(case=CLAIM.strategy("tiny"))
+def test_l1(case):
+    check_claim("L1", case)

@@ -1,0 +1,13 @@
+"""Property check of L5 (Lemma 5, ``lm:accuracy``): the Chebyshev accuracy bound."""
+
+from hypothesis import given
+
+from ppadrc.claims.registry import get_claim
+from ppadrc.testing.assertions import check_claim
+
+CLAIM = get_claim("L5")
+
+
+@given(case=CLAIM.strategy("tiny"))
+def test_l5(case):
+    check_claim("L5", case)

@@ -1,0 +1,15 @@
+"""Property check of T1-agreement (Theorem 1, ``th:consensus``):
+lim E||x_i(t) - x_j(t)||² = 0 (finite-horizon trend).
+"""
+
+from hypothesis import given
+
+from ppadrc.claims.registry import get_claim
+from ppadrc.testing.assertions import check_claim
+
+CLAIM = get_claim("T1-agreement")
+
+
+@given(case=CLAIM.strategy("tiny"))
+def test_t1_agreement(case):
+    check_claim("T1-agreement", case)

@@ -1,0 +1,13 @@
+"""Property check of T2 (Theorem 2, ``th:madis``): P{D_M(ξ)² <= χ} >= 1 - d/χ."""
+
+from hypothesis import given
+
+from ppadrc.claims.registry import get_claim
+from ppadrc.testing.assertions import check_claim
+
+CLAIM = get_claim("T2")
+
+
+@given(case=CLAIM.strategy("tiny"))
+def test_t2(case):
+    check_claim("T2", case)

@@ -1,0 +1,181 @@
+"""Unit tests of the claims layer: registry, exact certificates, reports, replay, bad input."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+from scipy import integrate, stats
+
+from ppadrc.claims import paper
+from ppadrc.claims.registry import claims, get_claim, select
+from ppadrc.claims.report import SCHEMA, load_report, make_report, replay, write_report
+from ppadrc.errors import ParameterError
+
+EXPECTED_IDS = {
+    "L1",
+    "T1-safety",
+    "T1-agreement",
+    "L2",
+    "T2",
+    "L4-mean",
+    "L4-variance",
+    "L5",
+    "T3-hausdorff",
+    "T3-probability",
+    "L6",
+}
+
+
+def test_every_claim_of_the_issue_is_registered():
+    ids = set(claims())
+    assert EXPECTED_IDS <= ids
+    assert {"depth/exact", "depth/exact2d", "depth/radon", "depth/tverberg"} <= ids
+    for c in claims().values():
+        d = c.describe()
+        assert d["statement"] and d["reading"] and d["number"]
+
+
+def test_unknown_claim_id_names_the_parameter():
+    with pytest.raises(ParameterError, match="claims"):
+        get_claim("T9")
+    with pytest.raises(ParameterError, match="claims"):
+        select("T1-safety,nope")
+    assert [c.id for c in select("depth/")][0].startswith("depth/")
+
+
+def test_l1_zero_weight_certificate():
+    """Three normal points and one faulty message in convex position: the depth-2 region is the
+    diagonals' intersection (1, 0), on the normal edge [(0,0), (2,0)]: a_i3 = 0 exactly."""
+    case = {"kind": "received", "normal": [[0, 0], [2, 0], [1, 1]], "faulty": [[1, -1]]}
+    v, _ = get_claim("L1").check(case, 0.5)
+    assert v.status == "refuted"
+    cert = v.evidence.details["certificate"]
+    assert cert["zero_weight_points"] == [2] and cert["s"] == [1.0, 0.0]
+
+
+def test_l1_interior_point_is_consistent():
+    case = {"kind": "received", "normal": [[0, 0], [3, 0], [0, 3], [3, 3]], "faulty": [[1, 1]]}
+    v, _ = get_claim("L1").check(case, 0.5)
+    assert v.status == "consistent" and v.margin > 0
+
+
+def test_l1_outside_certificate_is_exact():
+    from ppadrc.claims.exact_hull import convex_weights_margin
+
+    Y = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
+    tau, sep = convex_weights_margin(Y, np.array([0.5, 0.5 + 2**-50]))
+    assert tau == -math.inf and sep is not None
+    tau, sep = convex_weights_margin(Y, np.array([0.25, 0.25]))
+    assert sep is None and tau == pytest.approx(0.25, abs=1e-9)
+
+
+def test_gaussian_delta_against_numeric_integration():
+    """δ(ε) = ∫ max(0, p(x) - e^ε q(x)) dx for N(μ, 1) vs N(0, 1)."""
+    for mu, eps in [(0.5, 0.3), (2.0, 1.5), (5.0, 24.0)]:
+
+        def f(x, mu=mu, eps=eps):
+            return max(0.0, stats.norm.pdf(x, mu) - math.exp(eps) * stats.norm.pdf(x))
+
+        num, _ = integrate.quad(f, -20, 40, points=[mu / 2 + eps / mu], limit=200)
+        assert paper.gaussian_delta(eps, mu) == pytest.approx(num, rel=1e-6, abs=1e-14)
+
+
+def test_l6_refuted_for_large_sensitivity_and_consistent_at_the_papers_parameters():
+    c = get_claim("L6")
+    paper_case = {
+        "kind": "dp",
+        "h": 0,
+        "ell": 0.2236,
+        "lam": 2.0,
+        "ups": 0.75,
+        "gamma_l": 0.4,
+        "delta": 1e-5,
+    }
+    assert c.check(paper_case, 0.5)[0].status == "consistent"
+    big = dict(paper_case, ell=10.0)
+    v, _ = c.check(big, 0.5)
+    assert v.status == "refuted" and v.evidence.estimate["exact δ(ε)"] > 1e-3
+
+
+def test_t3_hausdorff_on_the_papers_3d_example():
+    pts = [[1, 0, 0], [0, 2, 0], [-0.25, -0.25, 0], [0, 0, 2], [0, 1, 0], [0.25, 0.5, 0]]
+    v, _ = get_claim("T3-hausdorff").check(
+        {"kind": "hull", "points": pts, "noisy_dims": [2], "r": [0.3]}, 0.5
+    )
+    assert v.status == "consistent"
+    assert v.evidence.estimate["D_H(A,C)"] == pytest.approx(0.3, abs=1e-9) or (
+        v.evidence.estimate["D_H(A,C)"] <= 0.47622
+    )
+
+
+def test_l2_extremal_distribution_attains_the_bound_and_is_not_refuted():
+    from ppadrc.claims.cases import sample_distribution
+
+    case = {
+        "kind": "distribution",
+        "family": "extremal",
+        "d": 2,
+        "chi": 4.0,
+        "samples": 20000,
+        "seed": 3,
+    }
+    z, d2 = sample_distribution(case)
+    assert np.mean(d2 >= 4.0) == pytest.approx(0.5, abs=0.02)
+    assert np.allclose(np.cov(z, rowvar=False), np.eye(2), atol=0.05)
+    assert get_claim("L2").check(case, 0.01)[0].status == "consistent"
+
+
+def _report(tmp_path, claim_id="L6"):
+    case = {"kind": "dp", "h": 3, "ell": 8.0, "lam": 1.0, "ups": 0.8, "gamma_l": 0.5, "delta": 1e-6}
+    c = get_claim(claim_id)
+    v, params = c.check(case, 0.5)
+    return write_report(make_report(c, v, case, params, 0.5), tmp_path / "r.json")
+
+
+def test_report_roundtrip_markdown_and_replay(tmp_path):
+    p = _report(tmp_path)
+    rep = load_report(p)
+    assert rep["schema"] == SCHEMA and rep["claim"]["id"] == "L6"
+    assert p.with_suffix(".md").read_text().startswith("# L6")
+    res = replay(rep)
+    assert res["reproduced"] and res["differences"] == []
+
+
+def test_replay_detects_changed_evidence(tmp_path):
+    rep = load_report(_report(tmp_path))
+    rep["verdict"]["evidence"]["margin"] = rep["verdict"]["evidence"]["margin"] + 1e-12
+    res = replay(rep)
+    assert not res["reproduced"] and any("margin" in d for d in res["differences"])
+
+
+@pytest.mark.parametrize(
+    "content",
+    [
+        "{not json",
+        json.dumps({"schema": "ppadrc.report/v0"}),
+        json.dumps([1, 2]),
+        json.dumps({"schema": SCHEMA, "claim": {}}),
+    ],
+)
+def test_corrupted_or_mismatched_report_is_a_parameter_error(tmp_path, content):
+    p = tmp_path / "bad.json"
+    p.write_text(content)
+    with pytest.raises(ParameterError, match="report"):
+        load_report(p)
+
+
+def test_scenario_claim_on_a_scenario_case_is_reproducible():
+    """Same case, same evidence bit for bit (the basis of replay)."""
+    from ppadrc.claims.cases import scenario_case
+    from ppadrc.scenario import load_scenario
+
+    sc = load_scenario("paper-privacy").to_json()
+    sc["iterations"] = 30
+    case = scenario_case(sc, 3, 77, "tiny")
+    c = get_claim("L4-variance")
+    v1, p1 = c.check(case, 0.01)
+    v2, p2 = c.check(json.loads(json.dumps(case)), 0.01)
+    assert json.dumps(v1.to_json()) == json.dumps(v2.to_json()) and p1 == p2
