@@ -150,6 +150,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
     m.add_argument("--no-progress", action="store_true")
     m.set_defaults(func=_cmd_simulate)
+
+    from .claims.cli import add_parsers as add_claims_parsers
+
+    add_claims_parsers(sub)
     return p
 
 
@@ -176,9 +180,10 @@ def _run(argv: Sequence[str] | None) -> int:
         print(dumps(msg), file=sys.stderr)
         return EXIT_INTERRUPTED
     np.set_printoptions(precision=17)
+    code = int(out.pop("exit_code", 0)) if isinstance(out, dict) else 0
     sys.stdout.write(dumps(out) + "\n")
     sys.stdout.flush()
-    return 0
+    return code
 
 
 def main(argv: Sequence[str] | None = None) -> int:
