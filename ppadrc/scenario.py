@@ -18,7 +18,9 @@ n = n̄ + |F|         (derived)                  agents; normal ones first (indi
 G(t)                ``graph``                  graph sequence generator or explicit sequence
 T                   ``iterations``             number of iterations
 s_i(t)              ``centerpoint``            registry name of the centerpoint algorithm
-(open in paper)     ``include_self``           whether agent i puts its own y_i(t) in its set
+i ∉ N_i^in(t)       ``include_self``           False (default, the paper's reading): s_i(t) is a
+                                               centerpoint of the in-neighbours' y_j(t) only;
+                                               True: i adds its own y_i(t) (labelled variant)
 ==================  =========================  ================================================
 
 Faulty strategies (``faulty.strategy.kind``): ``fixed`` (point), ``uniform_box`` (low, high;
@@ -28,10 +30,20 @@ noisy states and sends ȳ + factor·spread·unit(target - ȳ), dragging centerpo
 target), ``adaptive_outward`` (factor: sends recipient r the point ȳ + factor·(y_r - ȳ),
 pushing each recipient away from the others), ``silent`` (crash: sends nothing).
 
-Graphs (``graph.kind``): ``complete``, ``ring``, ``star``, ``periodic_switching`` (period),
-``random_in_neighbourhoods`` (min_normal_in, max_normal_in, faulty_links,
-require_rooted_each_round), ``explicit`` (sequence in ``ppadrc.graph_sequence/v1`` JSON; rounds
-past its end repeat it periodically).
+Graphs (``graph.kind``): ``complete``, ``ring`` (bidirectional), ``star`` (center, direction),
+``periodic_switching`` (period, faulty_edges), ``random_in_neighbourhoods`` (min_normal_in,
+max_normal_in, faulty_links, require_rooted_each_round, max_resample), ``explicit`` (sequence in
+``ppadrc.graph_sequence/v1`` JSON; rounds past its end repeat it periodically). Every kind takes
+``max_window``: the bound on the length of the jointly reachable windows of Definition 2 (default
+per kind, see :func:`ppadrc.network.from_scenario.max_window`).
+
+Readings. ``include_self`` False is the paper's reading (Lemma 1: [M(t)]_ii = 1 - γ_i(t), H(t)
+zero on the diagonal): m_i(t) = |N_i^in(t)| points, and the fault condition is
+n_f(t)·(d+1) < |N_i^in(t)| for d = 2, 3, plus n_f < g(m, d) of the algorithm in every d. With
+``include_self`` True, m = |N_i^in(t)| + 1 is counted honestly in both (see
+:mod:`ppadrc.network.fault_condition`).
+
+Unknown fields are errors (a typo must not silently fall back to a default).
 
 Step sizes (``step_size.kind``): ``constant`` (value), ``uniform`` (a seeded draw per (t, i)
 from [gamma_l, gamma_m]).
@@ -79,6 +91,48 @@ def _preset_names() -> list[str]:
 
 PRESETS = tuple(_preset_names())
 
+#: top-level fields of a scenario JSON object
+FIELDS = (
+    "schema",
+    "name",
+    "description",
+    "dimension",
+    "initial_states",
+    "faulty",
+    "graph",
+    "noise",
+    "step_size",
+    "iterations",
+    "runs",
+    "centerpoint",
+    "include_self",
+    "allow_violations",
+    "notes",
+)
+STRATEGY_FIELDS = {
+    "fixed": ("point",),
+    "uniform_box": ("low", "high"),
+    "equivocate": ("points",),
+    "adaptive_target": ("target", "factor"),
+    "adaptive_outward": ("factor",),
+    "silent": (),
+}
+
+
+def _reject_unknown(obj: Any, allowed: Any, prefix: str) -> None:
+    if not isinstance(obj, dict):
+        raise ParameterError(prefix.rstrip("."), f"must be an object; got {type(obj).__name__}")
+    unknown = sorted(set(obj) - set(allowed))
+    if unknown:
+        raise ParameterError(f"{prefix}{unknown[0]}", f"unknown field; allowed: {sorted(allowed)}")
+
+
+def _strict_bool(data: dict[str, Any], key: str, default: bool) -> bool:
+    value = data.get(key, default)
+    if not isinstance(value, bool):
+        raise ParameterError(key, f"must be true or false; got {value!r}")
+    return value
+
 
 @dataclass
 class Scenario:
@@ -94,12 +148,17 @@ class Scenario:
     iterations: int
     runs: int = 1000
     centerpoint: str = "exact2d"
-    include_self: bool = True
+    include_self: bool = False
     allow_violations: bool = False
     description: str = ""
     notes: dict[str, Any] = field(default_factory=dict)
 
     # ------------------------------------------------------------------ derived quantities
+    @property
+    def reading(self) -> str:
+        """``"paper"`` (i ∉ its centerpoint set; the default) or ``"include_self"``."""
+        return "include_self" if self.include_self else "paper"
+
     @property
     def n_normal(self) -> int:
         """n̄."""
@@ -176,8 +235,16 @@ class Scenario:
 
     @classmethod
     def from_json(cls, data: dict[str, Any]) -> Scenario:
+        if not isinstance(data, dict):
+            raise ParameterError("scenario", f"must be a JSON object; got {type(data).__name__}")
         if data.get("schema") != SCHEMA:
             raise ParameterError("schema", f"expected {SCHEMA!r}; got {data.get('schema')!r}")
+        _reject_unknown(data, FIELDS, "")
+        for key in ("faulty", "graph", "noise", "step_size", "notes"):
+            if key in data and not isinstance(data[key], dict):
+                raise ParameterError(key, f"must be an object; got {type(data[key]).__name__}")
+        include_self = _strict_bool(data, "include_self", False)
+        allow_violations = _strict_bool(data, "allow_violations", False)
         try:
             sc = cls(
                 name=str(data["name"]),
@@ -190,8 +257,8 @@ class Scenario:
                 iterations=int(data["iterations"]),
                 runs=int(data.get("runs", 1000)),
                 centerpoint=str(data.get("centerpoint", "exact2d")),
-                include_self=bool(data.get("include_self", True)),
-                allow_violations=bool(data.get("allow_violations", False)),
+                include_self=include_self,
+                allow_violations=allow_violations,
                 description=str(data.get("description", "")),
                 notes=dict(data.get("notes", {})),
             )
@@ -230,6 +297,7 @@ class Scenario:
             raise ParameterError("iterations", f"T must be >= 1; got {self.iterations}")
         if self.runs < 1:
             raise ParameterError("runs", f"must be >= 1; got {self.runs}")
+        _reject_unknown(self.noise, ("scale", "decay", "dims"), "noise.")
         lam = self.noise.get("scale")
         ups = self.noise.get("decay")
         if not _finite(lam) or lam < 0:
@@ -241,6 +309,11 @@ class Scenario:
             raise ParameterError("noise.dims", f"must be distinct indices in [0, {d}); got {dims}")
         ss = self.step_size
         kind = ss.get("kind")
+        _reject_unknown(
+            ss,
+            ("kind", "gamma_l", "gamma_m") + (("value",) if kind == "constant" else ()),
+            "step_size.",
+        )
         gl, gm = ss.get("gamma_l"), ss.get("gamma_m")
         if not (_finite(gl) and _finite(gm)):
             raise ParameterError("step_size.gamma_l", "γ_l and γ_m must be finite numbers")
@@ -264,10 +337,10 @@ class Scenario:
                 f"(got γ_l = {gl}); otherwise ρ is infinite. Set allow_violations to run anyway."
             )
         self._validate_faulty()
-        gk = self.graph.get("kind")
-        if gk not in GRAPH_KINDS:
-            raise ParameterError("graph.kind", f"must be one of {GRAPH_KINDS}; got {gk!r}")
         from .geometry.registry import get_algorithm
+        from .network.from_scenario import validate_graph
+
+        validate_graph(self.graph, self.n_normal, self.n_faulty)
 
         alg = get_algorithm(self.centerpoint)
         if alg.dims is not None and d not in alg.dims:
@@ -277,6 +350,7 @@ class Scenario:
 
     def _validate_faulty(self) -> None:
         f = self.faulty
+        _reject_unknown(f, ("count", "strategy"), "faulty.")
         cnt = f.get("count", 0)
         if not isinstance(cnt, int) or cnt < 0:
             raise ParameterError("faulty.count", f"must be an int >= 0; got {cnt!r}")
@@ -286,6 +360,7 @@ class Scenario:
             raise ParameterError(
                 "faulty.strategy.kind", f"must be one of {FAULT_KINDS}; got {kind!r}"
             )
+        _reject_unknown(strat, ("kind", *STRATEGY_FIELDS[kind]), "faulty.strategy.")
         d = self.dimension
 
         def vec(key: str) -> None:

@@ -1,43 +1,211 @@
-"""From a scenario to its graph sequence, and the check of the theorems' graph hypotheses.
+"""From a scenario to its graph sequence, and the one evaluation of its graph hypotheses.
 
-``build_graphs`` turns ``Scenario.graph`` (plain data) into G(0..T-1) (bool (T, n, n), see the
-package docstring for the conventions); ``check_hypotheses`` checks the fault condition of
-Lemma 1 (eq. ``eq:neighbor``) and repeated reachability (Definitions 1-2) on it.
+* :func:`validate_graph` checks ``Scenario.graph`` (plain data; called by ``Scenario.validate``);
+* :func:`build_graphs` turns it into G(0..T-1) (bool (T, n, n), see the package docstring);
+* :func:`hypothesis_report` evaluates every graph hypothesis of the theorems on those graphs:
+  the fault condition of Lemma 1 (eq. ``eq:neighbor``, see :mod:`.fault_condition`) and
+  repeated reachability of Ḡ(0), Ḡ(1), ... (Definitions 1-2, windows of length <= the
+  scenario's ``graph.max_window``, see :func:`max_window`);
+* :func:`check_hypotheses` raises :class:`~ppadrc.errors.HypothesisViolation` from that report
+  unless ``allow_violations``. The dynamics call it on every run's graphs.
+
+Finite horizon. The paper's sequence is infinite; a run sees G(0..T-1). Repeated reachability
+is accepted iff G(0..T-1) is a prefix of an infinite sequence that is repeatedly reachable with
+windows of length <= W (``graph.max_window``): the rounds are cut into jointly reachable
+windows of length <= W and the incomplete trailing window, if any, is shorter than W, so it
+could still be closed within the bound (:func:`~.reachability.repeatedly_reachable`).
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..errors import HypothesisViolation, ParameterError
 from ..geometry.registry import get_algorithm
-from . import (
-    check_fault_condition,
+from ._checks import as_adj_seq
+from .fault_condition import FaultConditionReport, check_fault_condition, reading_of
+from .generators import (
     complete_graph,
-    graph_sequence_from_json,
+    default_period,
     periodic_switching,
     random_in_neighbourhoods,
-    repeatedly_reachable,
     ring,
     star,
 )
+from .reachability import RepeatedReachability, repeatedly_reachable
+from .serialize import graph_sequence_from_json
 
 if TYPE_CHECKING:
     from ..scenario import Scenario
 
+__all__ = [
+    "DEFAULT_MAX_WINDOW",
+    "GRAPH_FIELDS",
+    "HypothesisReport",
+    "build_graphs",
+    "check_hypotheses",
+    "graph_is_random",
+    "hypothesis_report",
+    "max_window",
+    "validate_graph",
+]
+
+#: default window bound where a graph kind has no natural one (random graphs that are not
+#: rooted at every round; explicit sequences longer than this)
+DEFAULT_MAX_WINDOW = 10
+
+#: fields of ``Scenario.graph`` per kind (besides ``kind`` and ``max_window``)
+GRAPH_FIELDS: dict[str, tuple[str, ...]] = {
+    "complete": (),
+    "ring": ("bidirectional",),
+    "star": ("center", "direction"),
+    "periodic_switching": ("period", "faulty_edges"),
+    "random_in_neighbourhoods": (
+        "min_normal_in",
+        "max_normal_in",
+        "faulty_links",
+        "require_rooted_each_round",
+        "max_resample",
+    ),
+    "explicit": ("sequence",),
+}
+
 
 def graph_is_random(sc: Scenario) -> bool:
+    """Whether the graphs are drawn per run from the run's graph stream."""
     return sc.graph["kind"] == "random_in_neighbourhoods"
 
 
+# --------------------------------------------------------------------------------------------
+# validation of Scenario.graph
+# --------------------------------------------------------------------------------------------
+
+
+def _int_field(g: Mapping[str, Any], key: str, minimum: int, *, allow_none: bool = False) -> None:
+    if key not in g or (allow_none and g[key] is None):
+        return
+    v = g[key]
+    if isinstance(v, bool) or not isinstance(v, int) or v < minimum:
+        hint = " (omit it for the default)" if key == "max_window" else ""
+        raise ParameterError(f"graph.{key}", f"must be an int >= {minimum}{hint}; got {v!r}")
+
+
+def _bool_field(g: Mapping[str, Any], key: str) -> None:
+    if key in g and not isinstance(g[key], bool):
+        raise ParameterError(f"graph.{key}", f"must be true or false; got {g[key]!r}")
+
+
+def validate_graph(graph: Any, n_normal: int, n_faulty: int) -> None:
+    """Check ``Scenario.graph``: known kind, known fields for that kind, their types, and an
+    ``explicit`` sequence of the right size. Raises ParameterError naming ``graph.<field>``.
+    (Whether a random graph's fault condition can be met is checked when it is built.)"""
+    if not isinstance(graph, Mapping):
+        raise ParameterError("graph", f"must be an object; got {type(graph).__name__}")
+    kind = graph.get("kind")
+    if kind not in GRAPH_FIELDS:
+        raise ParameterError("graph.kind", f"must be one of {tuple(GRAPH_FIELDS)}; got {kind!r}")
+    allowed = {"kind", "max_window", *GRAPH_FIELDS[kind]}
+    unknown = sorted(set(graph) - allowed)
+    if unknown:
+        raise ParameterError(
+            f"graph.{unknown[0]}",
+            f"unknown field for graph kind {kind!r}; allowed: {sorted(allowed)}",
+        )
+    _int_field(graph, "max_window", 1)
+    n = n_normal + n_faulty
+    if kind == "ring":
+        _bool_field(graph, "bidirectional")
+    elif kind == "star":
+        _int_field(graph, "center", 0)
+        if int(graph.get("center", 0)) >= n:
+            raise ParameterError("graph.center", f"must be < n = {n}; got {graph['center']}")
+        if graph.get("direction", "both") not in ("both", "out", "in"):
+            raise ParameterError(
+                "graph.direction", f"must be 'both', 'out' or 'in'; got {graph['direction']!r}"
+            )
+    elif kind == "periodic_switching":
+        _int_field(graph, "period", 2, allow_none=True)
+        fe = graph.get("faulty_edges", "all")
+        if isinstance(fe, str) and fe not in ("all", "none"):
+            raise ParameterError(
+                "graph.faulty_edges", f"must be 'all', 'none' or a bool array; got {fe!r}"
+            )
+    elif kind == "random_in_neighbourhoods":
+        _int_field(graph, "min_normal_in", 0)
+        _int_field(graph, "max_normal_in", 0, allow_none=True)
+        _int_field(graph, "max_resample", 0)
+        _bool_field(graph, "require_rooted_each_round")
+        fl = graph.get("faulty_links", "all")
+        if isinstance(fl, str):
+            if fl not in ("all", "one_random"):
+                raise ParameterError(
+                    "graph.faulty_links", f"must be 'all', 'one_random' or an int; got {fl!r}"
+                )
+        elif isinstance(fl, bool) or not isinstance(fl, int) or not 0 <= fl <= n_faulty:
+            raise ParameterError(
+                "graph.faulty_links", f"an int must lie in [0, |F| = {n_faulty}]; got {fl!r}"
+            )
+    elif kind == "explicit":
+        if "sequence" not in graph:
+            raise ParameterError("graph.sequence", "missing (a ppadrc.graph_sequence/v1 object)")
+        try:
+            base = graph_sequence_from_json(graph["sequence"])
+        except ParameterError as exc:
+            raise ParameterError(f"graph.{exc.parameter}", str(exc)) from None
+        if base.shape[1] != n:
+            raise ParameterError(
+                "graph.sequence", f"has n = {base.shape[1]} agents; the scenario has n = {n}"
+            )
+
+
+def max_window(sc: Scenario) -> tuple[int, str]:
+    """The window bound W of the repeated-reachability check, and where it comes from.
+
+    ``graph.max_window`` if given; otherwise the default of the kind: 1 for ``complete``,
+    ``ring``, ``star`` (a fixed graph: every window is one round, and Ḡ(t) must be rooted);
+    the period for ``periodic_switching`` (its construction); for ``random_in_neighbourhoods``
+    1 with ``require_rooted_each_round`` (every Ḡ(t) is rooted by construction), else
+    ``DEFAULT_MAX_WINDOW``; for ``explicit`` min(L, ``DEFAULT_MAX_WINDOW``) with L the length
+    of the given sequence, which repeats with period L (windows of length L suffice iff the
+    union of one period is rooted; longer windows must be stated explicitly).
+    """
+    g = sc.graph
+    if "max_window" in g:
+        return int(g["max_window"]), "graph.max_window"
+    kind = g["kind"]
+    if kind in ("complete", "ring", "star"):
+        return 1, f"default for {kind!r}: every window is one round"
+    if kind == "periodic_switching":
+        p = g.get("period") or default_period(sc.n_normal)
+        return int(p), "default for 'periodic_switching': its period"
+    if kind == "random_in_neighbourhoods":
+        if g.get("require_rooted_each_round", True):
+            return 1, "default for random graphs rooted at every round"
+        return DEFAULT_MAX_WINDOW, "default for random graphs not rooted at every round"
+    length = len(g["sequence"]["rounds"])
+    return (
+        min(length, DEFAULT_MAX_WINDOW),
+        f"default for 'explicit': min(sequence length {length}, {DEFAULT_MAX_WINDOW})",
+    )
+
+
+# --------------------------------------------------------------------------------------------
+# graphs
+# --------------------------------------------------------------------------------------------
+
+
 def build_graphs(sc: Scenario, rng: np.random.Generator | None = None) -> np.ndarray:
-    """G(0..T-1) as bool (T, n, n) with adj[t, i, j] iff j ∈ N_i^in(t) (see ``network``)."""
+    """G(0..T-1) as bool (T, n, n) with adj[t, i, j] iff j ∈ N_i^in(t) (see ``network``).
+
+    Random graphs need the run's graph stream ``rng``; they are prefix-stable in T (the
+    graphs of ``sc.replace(iterations=50)`` are the first 50 rounds of those for 100)."""
     g = sc.graph
     kind = g["kind"]
     nb, nf, T, n = sc.n_normal, sc.n_faulty, sc.iterations, sc.n_agents
-    alg = get_algorithm(sc.centerpoint)
     if kind == "random_in_neighbourhoods":
         if rng is None:
             raise ParameterError("rng", "random graphs need the run's graph stream")
@@ -47,19 +215,20 @@ def build_graphs(sc: Scenario, rng: np.random.Generator | None = None) -> np.nda
             T,
             rng,
             d=sc.dimension,
-            guarantee=alg.guarantee,
+            guarantee=get_algorithm(sc.centerpoint).guarantee,
             include_self=sc.include_self,
             min_normal_in=int(g.get("min_normal_in", 1)),
             max_normal_in=g.get("max_normal_in"),
             faulty_links=g.get("faulty_links", "all"),
             require_rooted_each_round=bool(g.get("require_rooted_each_round", True)),
+            max_resample=int(g.get("max_resample", 1000)),
         )
     if kind == "complete":
         adj = complete_graph(n, T)
     elif kind == "ring":
         adj = ring(n, T, bidirectional=bool(g.get("bidirectional", True)))
     elif kind == "star":
-        adj = star(n, T, center=int(g.get("center", 0)))
+        adj = star(n, T, center=int(g.get("center", 0)), direction=g.get("direction", "both"))
     elif kind == "periodic_switching":
         adj = periodic_switching(
             nb, nf, T, period=g.get("period"), faulty_edges=g.get("faulty_edges", "all")
@@ -77,29 +246,119 @@ def build_graphs(sc: Scenario, rng: np.random.Generator | None = None) -> np.nda
     return adj
 
 
-def check_hypotheses(sc: Scenario, adj: np.ndarray) -> None:
-    """Fault condition with the algorithm's real guarantee, and repeated reachability of Ḡ(t).
+# --------------------------------------------------------------------------------------------
+# hypotheses
+# --------------------------------------------------------------------------------------------
 
-    Raises HypothesisViolation (unless ``allow_violations``). Graphs from
-    ``random_in_neighbourhoods`` satisfy both by construction (every round meets the fault
-    condition and has a rooted Ḡ(t); see ``network``), so they are not re-checked per run."""
+
+@dataclass(frozen=True)
+class HypothesisReport:
+    """All graph hypotheses of the theorems evaluated on one graph sequence of a scenario.
+
+    fault: the fault condition of Lemma 1 (every (t, i)); reachability: repeated reachability
+    of Ḡ(t) with windows <= ``max_window`` (finite-horizon rule in the module docstring).
+    ``ok`` iff both hold. ``reading`` is ``"paper"`` (i ∉ N_i^in, m = |N_i^in|) or
+    ``"include_self"`` (m = |N_i^in| + 1)."""
+
+    scenario: str
+    reading: str
+    centerpoint: str
+    guarantee: str
+    guarantee_probability: float | None
+    max_window: int
+    max_window_source: str
+    fault: FaultConditionReport
+    reachability: RepeatedReachability
+
+    @property
+    def ok(self) -> bool:
+        return self.fault.ok and self.reachability.ok
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "schema": "ppadrc.hypothesis_report/v1",
+            "scenario": self.scenario,
+            "ok": self.ok,
+            "reading": self.reading,
+            "centerpoint": self.centerpoint,
+            "guarantee": self.guarantee,
+            "guarantee_probability": self.guarantee_probability,
+            "fault_condition": {"hypothesis": "Lemma 1, eq:neighbor", **self.fault.to_json()},
+            "repeated_reachability": {
+                "hypothesis": "Definitions 1-2 on the normal subgraphs",
+                "max_window_source": self.max_window_source,
+                **self.reachability.to_json(),
+            },
+        }
+
+    def messages(self) -> list[str]:
+        """One message per violated hypothesis, naming the scenario parameter."""
+        out = []
+        if not self.fault.ok:
+            out.append(f"graph / faulty: {self.fault.message()} (centerpoint {self.centerpoint!r})")
+        rr = self.reachability
+        if not rr.ok:
+            covered = (
+                f"[0, {rr.boundaries[-1]}) splits into {rr.n_windows} jointly reachable "
+                f"window(s) of length <= {rr.max_window}"
+                if rr.n_windows
+                else f"no window of length <= {rr.max_window} from t = 0 is jointly reachable"
+            )
+            out.append(
+                "graph: the normal subgraphs Ḡ(t) are not repeatedly reachable within "
+                f"max_window = {rr.max_window} ({self.max_window_source}; Definitions 1-2): "
+                f"{covered}, and the {rr.trailing_length} trailing round(s) "
+                f"[{rr.trailing[0]}, {rr.trailing[1]}) are >= max_window, so no window of "
+                "length <= max_window can close them"
+            )
+        return out
+
+    def raise_if_violated(self) -> None:
+        """Raise HypothesisViolation naming every violated hypothesis (``.parameter`` is
+        ``"graph"``, ``.report`` this report)."""
+        if self.ok:
+            return
+        err = HypothesisViolation(
+            f"scenario {self.scenario!r} ({self.reading} reading): "
+            + "; ".join(self.messages())
+            + ". Set allow_violations to run anyway.",
+            parameter="graph",
+        )
+        err.report = self
+        raise err
+
+
+def hypothesis_report(sc: Scenario, adj: Any) -> HypothesisReport:
+    """Evaluate every graph hypothesis of the scenario on the graph sequence ``adj``
+    (bool (T', n, n), e.g. ``build_graphs(sc, rng)``; any T' >= 1, n = the scenario's n).
+
+    The fault condition uses the scenario's reading (``include_self``) and the guarantee
+    g(m, d) of ``sc.centerpoint``; reachability uses Ḡ(t) and :func:`max_window`."""
+    arr = as_adj_seq(adj, "adj")
+    if arr.shape[1] != sc.n_agents:
+        raise ParameterError(
+            "adj", f"has n = {arr.shape[1]} agents; scenario {sc.name!r} has n = {sc.n_agents}"
+        )
+    alg = get_algorithm(sc.centerpoint)
+    fault = check_fault_condition(arr, sc.n_normal, alg.guarantee, sc.dimension, sc.include_self)
+    bound, source = max_window(sc)
+    reach = repeatedly_reachable(arr, max_window=bound, n_normal=sc.n_normal)
+    return HypothesisReport(
+        scenario=sc.name,
+        reading=reading_of(sc.include_self),
+        centerpoint=sc.centerpoint,
+        guarantee=alg.guarantee_text,
+        guarantee_probability=alg.probability,
+        max_window=bound,
+        max_window_source=source,
+        fault=fault,
+        reachability=reach,
+    )
+
+
+def check_hypotheses(sc: Scenario, adj: np.ndarray) -> None:
+    """Raise HypothesisViolation if ``adj`` violates a graph hypothesis of the scenario
+    (:func:`hypothesis_report`), unless ``sc.allow_violations``."""
     if sc.allow_violations:
         return
-    if graph_is_random(sc) and sc.graph.get("require_rooted_each_round", True):
-        return
-    alg = get_algorithm(sc.centerpoint)
-    rep = check_fault_condition(adj, sc.n_normal, alg.guarantee, sc.dimension, sc.include_self)
-    if not rep.ok:
-        v = rep.violations[0]
-        raise HypothesisViolation(
-            f"graph: faulty in-neighbours beyond the guarantee of {sc.centerpoint!r}: at t={v.t} "
-            f"agent {v.i} has n_f = {v.n_f} >= g({v.m}, {sc.dimension}) = {v.g} "
-            f"({len(rep.violations)} violation(s)). Set allow_violations to run anyway."
-        )
-    if sc.n_normal > 1:
-        rr = repeatedly_reachable(adj, n_normal=sc.n_normal)
-        if not rr.windows:
-            raise HypothesisViolation(
-                "graph: the normal subgraph sequence has no jointly reachable window over the "
-                "horizon (Definitions 1-2). Set allow_violations to run anyway."
-            )
+    hypothesis_report(sc, adj).raise_if_violated()

@@ -5,6 +5,23 @@ Run: python -m ppadrc.presets._generate
 The paper does not give the initial positions; they are drawn here with fixed seeds and stored in
 the JSON files (the presets are data: this script only documents how they were chosen).
 
+Every preset uses the paper's reading, stated explicitly (``include_self: false``): G(t) has no
+self loops (Lemma 1: [M(t)]_ii = 1 - gamma_i(t), H(t) zero on the diagonal), so s_i(t) is a
+centerpoint of the in-neighbours' transmissions only, and the fault condition is the printed
+n_f(t) < |N_i^in(t)|/(d+1) with i not in N_i^in(t), i.e. n_f*(d+1) < |N_i^in| (d = 2, 3). The
+graphs satisfy it at every round by construction:
+
+* paper-2d(-partial): each normal robot hears both faulty robots and k random normal robots,
+  |N_in| = k + 2, and 2 < (k + 2)/3 needs k >= 5 (min_normal_in = 5; k <= 7).
+* paper-3d: one random faulty robot, |N_in| = k + 1, and 1 < (k + 1)/4 needs k >= 4; k = 4 would
+  give m = 5 = d + 2 points, whose depth-2 region is a single Radon point that floating point
+  usually cannot represent (README F5), so min_normal_in = 5 (m >= 6).
+* paper-privacy(-prime): complete graph, 5 normal + 1 faulty: |N_in| = 4 + 1 = 5 and 1 < 5/3.
+
+Rounds of the random graphs whose normal subgraph is not rooted are redrawn, so every round is a
+jointly reachable window and ``graph.max_window = 1`` (stated explicitly) is the bound checked;
+the complete graph has max_window = 1 too.
+
 * paper-2d / paper-2d-partial: 8 normal robots uniform in [-1, 1]^2 (seed searched from 0 upward)
   such that the faulty box [-0.7, -0.3] x [0.3, 0.7] lies outside their hull (the paper: faulty
   messages would drag a non-resilient system "outside the convex hull, at its upper-left corner")
@@ -27,6 +44,13 @@ from scipy.spatial import ConvexHull, Delaunay
 
 HERE = Path(__file__).parent
 
+INCLUDE_SELF_NOTE = (
+    "the paper's reading: G(t) has no self loops ([M(t)]_ii = 1 - gamma_i(t), H(t) zero on the "
+    "diagonal in Lemma 1), so s_i(t) is a centerpoint of the in-neighbours' transmissions only "
+    "and m = |N_i^in(t)|; set include_self to true for the variant in which agent i adds its "
+    "own y_i(t) (then m = |N_i^in(t)| + 1 is used in the fault condition)"
+)
+
 
 def _diam(x):
     return max(np.linalg.norm(a - b) for a in x for b in x)
@@ -47,7 +71,7 @@ def _search(n, d, target, extra=None):
     raise RuntimeError("no seed found")
 
 
-def _base(name, desc, x0, faulty, graph, noise, step, centerpoint, notes):
+def _base(name, desc, x0, faulty, graph, noise, step, centerpoint, notes, include_self=False):
     return {
         "schema": "ppadrc.scenario/v1",
         "name": name,
@@ -61,7 +85,7 @@ def _base(name, desc, x0, faulty, graph, noise, step, centerpoint, notes):
         "iterations": 1000,
         "runs": 1000,
         "centerpoint": centerpoint,
-        "include_self": True,
+        "include_self": include_self,
         "allow_violations": False,
         "notes": notes,
     }
@@ -72,18 +96,22 @@ def main() -> None:
     seed2, x2 = _search(8, 2, 1.77, lambda x: _box_outside(x, [-0.7, 0.3], [-0.3, 0.7]))
     g2 = {
         "kind": "random_in_neighbourhoods",
-        "min_normal_in": 4,
+        "min_normal_in": 5,
         "faulty_links": "all",
         "require_rooted_each_round": True,
+        "max_window": 1,
     }
     step08 = {"kind": "constant", "value": 0.8, "gamma_l": 0.8, "gamma_m": 0.8}
     common_notes = {
         "initial_states": f"not given by the paper; uniform in [-1,1]^d, seed {seed2} "
         "(see ppadrc/presets/_generate.py)",
-        "include_self": "not stated by the paper; agent i uses its own transmitted y_i(t)",
-        "graph": "each round every normal robot hears a uniformly random set of >= 4 of the 7 "
-        "other normal robots and both faulty robots (m = k + 2 + 1 >= 7 keeps n_f = 2 < "
-        "ceil(m/3)); rounds whose normal subgraph is not rooted are redrawn",
+        "include_self": INCLUDE_SELF_NOTE,
+        "graph": "each round every normal robot hears both faulty robots and a uniformly random "
+        "set of k >= 5 of the 7 other normal robots (k uniform on 5..7): |N_i^in(t)| = k + 2, "
+        "and the paper's condition n_f = 2 < |N_i^in|/(d+1) = (k+2)/3 needs k >= 5 (k = 4 "
+        "gives 2 < 6/3 = 2, false); exact2d's g = ceil((k+2)/3) >= 3 > 2 as well. Rounds whose "
+        "normal subgraph is not rooted are redrawn, so every round is a jointly reachable "
+        "window (max_window = 1)",
     }
     presets = {
         "paper-2d": _base(
@@ -122,7 +150,7 @@ def main() -> None:
     presets["paper-3d"] = _base(
         "paper-3d",
         "Section VI-B: 12 robots (10 normal, 2 faulty); each normal robot hears one randomly "
-        "chosen faulty robot and >= 4 random normal robots; gamma = 0.8, lambda = 2, "
+        "chosen faulty robot and >= 5 random normal robots; gamma = 0.8, lambda = 2, "
         "upsilon = 0.75, 1000 runs x 1000 iterations",
         x3,
         {
@@ -131,9 +159,10 @@ def main() -> None:
         },
         {
             "kind": "random_in_neighbourhoods",
-            "min_normal_in": 4,
+            "min_normal_in": 5,
             "faulty_links": "one_random",
             "require_rooted_each_round": True,
+            "max_window": 1,
         },
         {"scale": 2.0, "decay": 0.75, "dims": None},
         step08,
@@ -143,6 +172,13 @@ def main() -> None:
             "centerpoint": "the paper uses a depth-n/6 algorithm (Har-Peled et al.); ppadrc uses "
             "the exact Tukey median (depth >= ceil(m/4)); the fault condition uses that g",
             "faulty_strategy": "not given by the paper; uniform box chosen",
+            "include_self": INCLUDE_SELF_NOTE,
+            "graph": "each round every normal robot hears one uniformly chosen faulty robot and "
+            "a uniformly random set of k >= 5 of the 9 other normal robots: |N_i^in(t)| = k + 1; "
+            "the paper's condition 1 < (k+1)/4 needs k >= 4, but k = 4 gives m = 5 = d + 2 "
+            "points whose depth-2 region is a single Radon point, usually not representable in "
+            "floating point (README F5), so k >= 5 (m >= 6). Rounds whose normal subgraph is "
+            "not rooted are redrawn (max_window = 1)",
             "paper_sample_mean": [0.051, 0.250, -0.312],
             "paper_mu_A": 2.75,
         },
@@ -155,7 +191,7 @@ def main() -> None:
             "count": 1,
             "strategy": {"kind": "uniform_box", "low": [-0.7, 0.4], "high": [-0.4, 0.7]},
         },
-        "graph": {"kind": "complete"},
+        "graph": {"kind": "complete", "max_window": 1},
         "noise": {"scale": 2.0, "decay": 0.75, "dims": None},
         "step": {"kind": "constant", "value": 0.4, "gamma_l": 0.4, "gamma_m": 0.4},
     }
@@ -177,6 +213,10 @@ def main() -> None:
                 "other_initial_states": other.tolist(),
                 "dist_x0_x0prime": float(np.max(np.linalg.norm(xp - xq, axis=1))),
                 "step_size": "gamma_i(t) = gamma_l = 0.4 (paper gives only gamma_l)",
+                "include_self": INCLUDE_SELF_NOTE,
+                "graph": "complete graph (every round rooted, max_window = 1): each normal robot "
+                "hears the 4 other normal robots and the faulty one, |N_i^in| = 5, and the "
+                "paper's condition 1 < 5/3 holds (exact2d: g(5, 2) = 2 > 1)",
                 "paper_renyi_bound": "0.9374 alpha",
                 "paper_renyi_alpha2_estimate": 1.2863,
             },
