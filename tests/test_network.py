@@ -896,3 +896,16 @@ def test_default_max_window_per_kind():
     star = sc.replace(graph={"kind": "star", "center": 5})
     with pytest.raises(HypothesisViolation, match="graph: "):
         check_hypotheses(star, build_graphs(star))
+
+
+def test_isolated_agent_violates_the_printed_condition():
+    """Lemma 1 for any t and i: an agent that hears nobody has n_f = 0 and |N_i^in| = 0, and
+    0 < 0/(d+1) is false. periodic_switching's default pieces isolate agents in some rounds:
+    repeatedly reachable, yet outside Lemma 1 under the paper's reading (not with include_self)."""
+    seq = net.periodic_switching(5, 0, 6)
+    assert net.repeatedly_reachable(seq, max_window=2).ok
+    assert (net.in_degrees(seq, 5) == 0).any()
+    rep = net.check_fault_condition(seq, 5, g_exact, 2, False)
+    assert not rep.ok and all(v.n_in == 0 and v.n_f == 0 for v in rep.violations)
+    assert rep.n_violations == int(np.count_nonzero(net.in_degrees(seq, 5) == 0))
+    assert net.check_fault_condition(seq, 5, g_exact, 2, True).ok  # m = 1 with the self point

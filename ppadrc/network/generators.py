@@ -139,6 +139,12 @@ def periodic_switching(
         Faulty agents' own rows stay all False.
 
     Raises ParameterError if the union of ``base`` is not rooted or some piece is rooted.
+
+    Note (paper's reading): with the default base every normal agent has a single in-edge, so
+    in the other pieces it hears no normal agent; with no faulty links it then has
+    |N_i^in(t)| = 0, and Lemma 1's strict condition n_f = 0 < 0/(d+1) fails. Such sequences
+    test Definitions 1-2 but lie outside Lemma 1 (with ``include_self`` the set {y_i(t)} has
+    m = 1 and the condition holds).
     """
     nb = check_int(n_normal, "n_normal", minimum=1)
     nf = check_int(n_faulty, "n_faulty", minimum=0)
