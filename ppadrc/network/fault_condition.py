@@ -33,6 +33,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from numba import njit
 
 from ..errors import HypothesisViolation, ParameterError
 from ._checks import as_adj_seq, check_bool, check_int, check_n_normal
@@ -228,6 +229,27 @@ class FaultConditionReport:
             raise HypothesisViolation("graph / faulty: " + self.message(), parameter="graph")
 
 
+@njit(cache=True)
+def _in_counts(arr, nb):
+    """(n_f, |N_in|) of the normal agents, int64 (T, n̄) each."""
+    horizon, n, _ = arr.shape
+    n_f = np.zeros((horizon, nb), dtype=np.int64)
+    n_in = np.zeros((horizon, nb), dtype=np.int64)
+    for t in range(horizon):
+        for i in range(nb):
+            a = 0
+            for j in range(nb):
+                if arr[t, i, j]:
+                    a += 1
+            f = 0
+            for j in range(nb, n):
+                if arr[t, i, j]:
+                    f += 1
+            n_f[t, i] = f
+            n_in[t, i] = a + f
+    return n_f, n_in
+
+
 def check_fault_condition(
     adj_seq: Any,
     n_normal: int,
@@ -245,11 +267,15 @@ def check_fault_condition(
     nb = check_n_normal(n_normal, arr.shape[-1])
     d = check_int(d, "d", minimum=1)
     include_self = check_bool(include_self, "include_self")
-    g_fn = resolve_guarantee(guarantee)
-    n_f = np.count_nonzero(arr[:, :nb, nb:], axis=-1).astype(np.int64)
-    n_in = np.count_nonzero(arr[:, :nb, :], axis=-1).astype(np.int64)
+    return _fault_condition_unchecked(arr, nb, resolve_guarantee(guarantee), d, include_self)
+
+
+def _fault_condition_unchecked(
+    arr: np.ndarray, nb: int, g_fn: Guarantee, d: int, include_self: bool
+) -> FaultConditionReport:
+    n_f, n_in = _in_counts(arr, nb)
     m = n_in + int(include_self)
-    values = np.unique(m)
+    values = np.flatnonzero(np.bincount(m.ravel()))  # the distinct set sizes
     lut = np.zeros(int(values.max()) + 1, dtype=np.int64)
     for key in values:
         lut[key] = guarantee_value(g_fn, int(key), d)

@@ -27,7 +27,7 @@ import numpy as np
 from ..errors import HypothesisViolation, ParameterError
 from ..geometry.registry import get_algorithm
 from ._checks import as_adj_seq
-from .fault_condition import FaultConditionReport, check_fault_condition, reading_of
+from .fault_condition import FaultConditionReport, _fault_condition_unchecked, reading_of
 from .generators import (
     complete_graph,
     default_period,
@@ -36,7 +36,7 @@ from .generators import (
     ring,
     star,
 )
-from .reachability import RepeatedReachability, repeatedly_reachable
+from .reachability import RepeatedReachability, _repeatedly_reachable_unchecked
 from .serialize import graph_sequence_from_json
 
 if TYPE_CHECKING:
@@ -340,9 +340,11 @@ def hypothesis_report(sc: Scenario, adj: Any) -> HypothesisReport:
             "adj", f"has n = {arr.shape[1]} agents; scenario {sc.name!r} has n = {sc.n_agents}"
         )
     alg = get_algorithm(sc.centerpoint)
-    fault = check_fault_condition(arr, sc.n_normal, alg.guarantee, sc.dimension, sc.include_self)
+    nb = sc.n_normal
+    fault = _fault_condition_unchecked(arr, nb, alg.guarantee, sc.dimension, sc.include_self)
     bound, source = max_window(sc)
-    reach = repeatedly_reachable(arr, max_window=bound, n_normal=sc.n_normal)
+    normal = np.ascontiguousarray(arr[:, :nb, :nb])
+    reach = _repeatedly_reachable_unchecked(normal, bound, "root_to_all")
     return HypothesisReport(
         scenario=sc.name,
         reading=reading_of(sc.include_self),

@@ -338,7 +338,7 @@ class RepeatedReachability:
 
 
 def _result(horizon, boundaries, max_window, orientation, greedy) -> RepeatedReachability:
-    bounds = tuple(int(v) for v in boundaries)
+    bounds = tuple(np.asarray(boundaries, dtype=np.int64).tolist())
     trailing = None if bounds[-1] == horizon else (bounds[-1], horizon)
     return RepeatedReachability(horizon, bounds, trailing, max_window, orientation, greedy)
 
@@ -384,9 +384,15 @@ def repeatedly_reachable(
     """
     check_orientation(orientation)
     arr = _seq_for_reachability(adj_seq, n_normal)
-    horizon = arr.shape[0]
     if max_window is not None:
         max_window = check_int(max_window, "max_window", minimum=1)
+    return _repeatedly_reachable_unchecked(arr, max_window, orientation)
+
+
+def _repeatedly_reachable_unchecked(
+    arr: np.ndarray, max_window: int | None, orientation: str
+) -> RepeatedReachability:
+    horizon = arr.shape[0]
     latest = _latest_rooted_starts_kernel(arr, orientation == "root_to_all")
     first = _first_rooted_stops(latest)
 
