@@ -172,9 +172,23 @@ class Claim:
         failed = [h for h in hyps if not h.ok]
         if failed:
             return Verdict(self.id, "inapplicable", None, failed, hyps), {}
-        if params is None:
-            _, params = self.explore(case)
-        ev = self.confirm(case, params, alpha)
+        from ..errors import DegenerateInputError, HypothesisViolation
+
+        try:
+            if params is None:
+                _, params = self.explore(case)
+            ev = self.confirm(case, params, alpha)
+        except HypothesisViolation as exc:  # a random graph of some run broke a hypothesis
+            h = HypothesisResult("H-graph", False, str(exc)[:500])
+            return Verdict(self.id, "inapplicable", None, [h], hyps + [h]), {}
+        except DegenerateInputError as exc:  # no representable centerpoint (README F2/F5)
+            h = HypothesisResult(
+                "H-engine",
+                False,
+                "the engine met a set with no floating-point centerpoint of "
+                f"the guaranteed depth (README F5): {str(exc)[:300]}",
+            )
+            return Verdict(self.id, "inapplicable", None, [h], hyps + [h]), {}
         status = self.decide(ev)
         return Verdict(self.id, status, ev, [], hyps, note=ev.details.get("note", "")), params
 

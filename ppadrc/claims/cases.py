@@ -53,9 +53,16 @@ def adversarial_scenarios(draw, d: int | None = None, max_T: int = 40) -> dict[s
     n_f (d+1) < |N_i^in| on the complete graph), with Byzantine agents placed anywhere."""
     d = draw(st.sampled_from([2, 2, 2, 3])) if d is None else d
     nb = draw(st.integers(d + 2, 8))
-    # complete graph: |N_i^in| = n̄ - 1 + n_f, condition n_f (d + 1) < n̄ - 1 + n_f
+    # complete graph: |N_i^in| = n̄ - 1 + n_f, condition n_f (d + 1) < n̄ - 1 + n_f; in d = 3
+    # also |N_i^in| >= d + 3 (a set of d + 2 points has a single Radon point as its depth
+    # region, which floating point cannot represent: README F5)
     nf_max = max(0, (nb - 2) // d)
-    nf = draw(st.integers(min(1, nf_max), nf_max))
+    nf_min = min(1, nf_max)
+    if d >= 3:
+        nf_min = max(nf_min, d + 4 - nb)
+    if nf_min > nf_max:
+        nb, nf_min, nf_max = 8, 1, 2
+    nf = draw(st.integers(nf_min, nf_max))
     x0 = draw(st.lists(st.lists(_coord, min_size=d, max_size=d), min_size=nb, max_size=nb))
     kind = draw(
         st.sampled_from(

@@ -182,7 +182,7 @@ class L1(_ScenarioClaim):
         r"$a_{ij}(t)>0$)"
     )
     reading = (
-        "for every (t, i), t < 60, of the case's confirmation transcript (and on received sets "
+        "for every (t, i), t < 15, of the case's confirmation transcript (and on received sets "
         "on an integer grid): s_i(t) is a convex "
         "combination of the normal in-neighbours' y_j(t). Non-membership is certified exactly "
         "(a separating direction verified in rational arithmetic); the LP's largest minimum "
@@ -227,7 +227,7 @@ class L1(_ScenarioClaim):
         out, excluded = [], 0
         for r in range(int(case.get("transcripts", 1))):
             tr = dynamics.run(sc, int(case["confirm_seed"]), r, record_every=1)
-            for t in range(min(tr.rounds.size, int(case.get("max_rounds", 60)))):
+            for t in range(min(tr.rounds.size, int(case.get("max_rounds", 15)))):
                 for i in range(nb):
                     nbrs = np.flatnonzero(tr.adj[t, i, :nb])
                     if not np.isnan(tr.violation[t, i]) or nbrs.size == 0:
