@@ -1,0 +1,237 @@
+"""Exact divergence (ppadrc.privacy.exact) against independent oracles: the Gaussian closed form
+of a linear transcript (matrix form), numeric integration of the Rényi integral on a small
+nonlinear case, and the paper's numbers."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from scipy import integrate
+
+from ppadrc.errors import HypothesisViolation, ParameterError
+from ppadrc.privacy.exact import exact_divergence, shift_energy
+from ppadrc.privacy.pair import ConfigPair, check_order
+from ppadrc.scenario import Scenario, load_scenario
+
+
+def _scenario(x0, *, lam=1.0, ups=0.8, gl=0.4, gm=0.7, T=12, dims=None, kind="uniform", **kw):
+    step = (
+        {"kind": "constant", "value": gl, "gamma_l": gl, "gamma_m": gl}
+        if kind == "constant"
+        else {"kind": "uniform", "gamma_l": gl, "gamma_m": gm}
+    )
+    data = {
+        "schema": "ppadrc.scenario/v1",
+        "name": "t",
+        "dimension": 2,
+        "initial_states": np.asarray(x0).tolist(),
+        "faulty": {"count": 0, "strategy": {"kind": "silent"}},
+        "graph": {"kind": "complete"},
+        "noise": {"scale": lam, "decay": ups, "dims": dims},
+        "step_size": step,
+        "iterations": T,
+        "centerpoint": "exact2d",
+        "include_self": True,
+    }
+    data.update(kw)
+    return Scenario.from_json(data)
+
+
+def linear_gaussian_divergence(W, gamma, sd, x0, x0p, alpha):
+    """Oracle: Y = A x̄₀ + B N for x(t+1) = γ(t) ∘ (W y(t)) + (1 − γ(t)) ∘ x(t), y = x + η
+    (per coordinate); D_α = (α/2) (AΔ)ᵀ (B Bᵀ)⁻¹ (AΔ) with N scaled to unit variance."""
+    T, nb = gamma.shape
+
+    def transcript(x_init, eta):  # one coordinate, eta (T, nb)
+        x = x_init.copy()
+        out = []
+        for t in range(T):
+            y = x + eta[t]
+            out.append(y)
+            x = gamma[t] * (W @ y) + (1 - gamma[t]) * x
+        return np.concatenate(out)
+
+    zero = np.zeros((T, nb))
+    d = 0.0
+    for k in range(x0.shape[1]):
+        mean_diff = transcript(x0[:, k], zero) - transcript(x0p[:, k], zero)
+        B = np.empty((T * nb, T * nb))
+        for c in range(T * nb):
+            e = np.zeros(T * nb)
+            e[c] = sd[c // nb]
+            B[:, c] = transcript(np.zeros(nb), e.reshape(T, nb))
+        cov = B @ B.T
+        d += alpha / 2 * mean_diff @ np.linalg.solve(cov, mean_diff)
+    return d
+
+
+@given(
+    nb=st.integers(1, 4),
+    T=st.integers(1, 8),
+    alpha=st.floats(1.01, 20),
+    seed=st.integers(0, 2**16),
+)
+def test_closed_form_equals_linear_gaussian(nb, T, alpha, seed):
+    """Fixed weights, no faults: the coupling formula equals the full-covariance closed form."""
+    rng = np.random.default_rng(seed)
+    W = rng.uniform(0.1, 1.0, (nb, nb))
+    W /= W.sum(axis=1, keepdims=True)
+    gamma = rng.uniform(0.4, 0.7, (T, nb))
+    x0 = rng.normal(size=(nb, 2))
+    x0p = x0 + rng.normal(size=(nb, 2)) * 0.3
+    sd = 1.3 * 0.8 ** np.arange(T)
+    oracle = linear_gaussian_divergence(W, gamma, sd, x0, x0p, alpha)
+    w = ((x0p - x0) ** 2).sum(axis=1)
+    MT, _, _ = shift_energy(gamma, w, 1.3, 0.8)
+    assert alpha * MT / 2 == pytest.approx(oracle, rel=1e-8, abs=1e-12)
+
+
+def test_kernel_linear_case_matches_closed_form():
+    """The kernel with one agent and include_self (s_i = y_i: linear) — coupling verified,
+    exact value equals the matrix closed form."""
+    x0 = np.array([[0.3, -0.2]])
+    x0p = np.array([[0.5, 0.1]])
+    sc = _scenario(x0)
+    pair = ConfigPair(sc, x0, x0p)
+    res = exact_divergence(pair, 3.0, seed=1, run=0, coupling_runs=2)
+    from ppadrc.dynamics import build_run_inputs, noise_sd
+
+    gamma = build_run_inputs(sc, 1, 0).gamma
+    oracle = linear_gaussian_divergence(np.ones((1, 1)), gamma, noise_sd(sc), x0, x0p, 3.0)
+    assert res.coupling["verified"]
+    assert res.finite_T == pytest.approx(oracle, rel=1e-10)
+    assert res.verdict == "consistent"
+    assert res.infinite_lo <= res.infinite_hi < res.bound
+
+
+# --------------------------------------------------------------------------- numeric integration
+
+
+def _toy_density_pair(x0, delta, gamma, sig, faults, rule):
+    """One agent in d = 1, T = 2, faulty messages ``faults``; s(0) = median of the received set
+    {y(0)} ∪ faults (the 1-D centerpoint). ``rule`` chooses the step: 'schedule' (γ fixed),
+    'state' (γ depends on |s − x|), 'true-self' (the set holds x(0) instead of y(0))."""
+
+    def x1(y0, x):
+        pts = [x if rule == "true-self" else y0, *faults]
+        s = float(np.median(pts))
+        g = gamma if rule != "state" else 0.4 + 0.3 * min(1.0, abs(s - x))
+        return g * s + (1 - g) * x
+
+    def logp(y0, y1, x):
+        m1 = x1(y0, x)
+        return (
+            -((y0 - x) ** 2) / (2 * sig[0] ** 2)
+            - ((y1 - m1) ** 2) / (2 * sig[1] ** 2)
+            - math.log(2 * math.pi * sig[0] * sig[1])
+        )
+
+    return (lambda a, b: logp(a, b, x0)), (lambda a, b: logp(a, b, x0 + delta))
+
+
+def _renyi_by_quadrature(lp, lq, alpha, box):
+    f = lambda y1, y0: math.exp(alpha * lp(y0, y1) + (1 - alpha) * lq(y0, y1))  # noqa: E731
+    val, err = integrate.dblquad(f, box[0], box[1], box[2], box[3], epsabs=1e-11, epsrel=1e-9)
+    return math.log(val) / (alpha - 1)
+
+
+@pytest.mark.parametrize("alpha", [1.5, 2.0, 4.0])
+def test_closed_form_against_numeric_integration_nonlinear(alpha):
+    """A nonlinear (median with faults) transcript: the Rényi integral of the true densities
+    equals the coupling closed form α/2 (δ²/σ₀² + (1−γ)²δ²/σ₁²)."""
+    x0, delta, gamma, sig, faults = 0.2, 0.5, 0.45, (1.0, 0.8), (-0.3, 0.9)
+    lp, lq = _toy_density_pair(x0, delta, gamma, sig, faults, "schedule")
+    num = _renyi_by_quadrature(lp, lq, alpha, (-12, 12, -12, 12))
+    closed = alpha / 2 * (delta**2 / sig[0] ** 2 + (1 - gamma) ** 2 * delta**2 / sig[1] ** 2)
+    assert num == pytest.approx(closed, rel=1e-6)
+
+
+@pytest.mark.parametrize("rule", ["state", "true-self"])
+def test_numeric_integration_shows_where_closed_form_fails(rule):
+    """Where the coupling breaks (state-dependent γ; own true state in the set) the true
+    divergence differs from the coupling formula."""
+    x0, delta, gamma, sig, faults = 0.2, 0.5, 0.45, (1.0, 0.8), (-0.3, 0.9)
+    lp, lq = _toy_density_pair(x0, delta, gamma, sig, faults, rule)
+    num = _renyi_by_quadrature(lp, lq, 2.0, (-12, 12, -12, 12))
+    closed = 2.0 / 2 * (delta**2 / sig[0] ** 2 + (1 - gamma) ** 2 * delta**2 / sig[1] ** 2)
+    assert abs(num - closed) > 1e-3 * closed
+
+
+# --------------------------------------------------------------------------- presets and paper
+
+
+def test_presets_exact_value_and_steps():
+    """paper-privacy: one robot moved by (0.1, 0.2), γ ≡ 0.4: D_α = α‖δ‖²/(2λ²(1 − q²)),
+    q = 0.6/0.75; the steps are 1 (γ_l = γ), 1 (full noise), n̄ = 5 (one agent moved), n/n̄."""
+    pair = ConfigPair.from_scenario(load_scenario("paper-privacy"))
+    res = exact_divergence(pair, 2.0, coupling_runs=1)
+    w = float((pair.delta**2).sum())
+    expected = 2.0 * w / (2 * 4.0 * (1 - (0.6 / 0.75) ** 2))
+    assert res.exact and res.infinite_hi == pytest.approx(expected, rel=1e-12)
+    assert res.bound == pytest.approx(2.0 * load_scenario("paper-privacy").rho() * pair.dist**2)
+    facs = [s.factor for s in res.steps]
+    assert facs == pytest.approx([1.0, 1.0, 1.0, 5.0, 6 / 5])
+    assert res.steps[-1].value_over_alpha == pytest.approx(res.bound / 2.0)
+    assert res.verdict == "consistent"
+    swapped = exact_divergence(pair.swapped(), 2.0, coupling=False)
+    assert swapped.infinite_hi == pytest.approx(res.infinite_hi, rel=1e-12)
+
+
+def test_paper_bound_arithmetic():
+    """Theorem 4's ρ for Section VI-C is 2.0833 (ρ·dist² = 0.1042); the paper's '0.9374 α' is
+    reproduced by (υ − (1 − γ_l))² in place of υ² − (1 − γ_l)²."""
+    n, lam, ups, gl, dist = 6, 2.0, 0.75, 0.4, 0.2236
+    rho = n * ups**2 / (2 * lam**2 * (ups**2 - (1 - gl) ** 2))
+    assert rho * dist**2 == pytest.approx(0.10416, abs=1e-4)
+    wrong = n * ups**2 / (2 * lam**2 * (ups - (1 - gl)) ** 2)
+    assert round(wrong * dist**2, 4) == 0.9374
+
+
+def test_partial_noise_infinite_and_inapplicable():
+    x0 = np.array([[0.0, 0.0], [1.0, 0.5], [0.2, 1.0]])
+    sc = _scenario(x0, dims=[0])
+    on_free = ConfigPair(sc, x0, x0 + np.array([[0.0, 0.1], [0, 0], [0, 0]]))
+    res = exact_divergence(on_free, 2.0, coupling=False)
+    assert math.isinf(res.infinite_hi) and res.verdict == "inapplicable"
+    assert any("noise.dims" in h for h in res.hypotheses_failed)
+    on_noisy = ConfigPair(sc, x0, x0 + np.array([[0.1, 0.0], [0, 0], [0, 0]]))
+    res2 = exact_divergence(on_noisy, 2.0, coupling_runs=1)
+    assert math.isfinite(res2.infinite_hi) and res2.verdict == "inapplicable"
+
+
+def test_tail_bounds_bracket_long_horizon():
+    """Uniform step sizes: the tail interval after T rounds contains the exact sum of a longer
+    horizon with the same schedule prefix."""
+    x0 = np.array([[0.0, 0.0], [1.0, 0.5], [0.2, 1.0]])
+    xp = x0 + 0.2
+    sc = _scenario(x0, T=5)
+    long = _scenario(x0, T=200)
+    rng = np.random.default_rng(0)
+    g = rng.uniform(0.4, 0.7, (200, 3))
+    short = exact_divergence(ConfigPair(sc, x0, xp), 2.0, gamma=g[:5], coupling=False)
+    full = exact_divergence(ConfigPair(long, x0, xp), 2.0, gamma=g, coupling=False)
+    assert short.infinite_lo <= full.finite_T <= short.infinite_hi
+
+
+@pytest.mark.parametrize("alpha", [1.0, 0.5, -2, float("nan"), float("inf"), "x"])
+def test_bad_order(alpha):
+    with pytest.raises(ParameterError) as ei:
+        check_order(alpha)
+    assert ei.value.parameter == "alpha"
+
+
+def test_bad_shapes_and_hypotheses():
+    sc = load_scenario("paper-privacy")
+    with pytest.raises(ParameterError) as ei:
+        ConfigPair.from_scenario(sc, np.zeros((4, 2)))
+    assert ei.value.parameter == "other_initial_states"
+    bad = sc.replace(
+        allow_violations=True,
+        step_size={"kind": "constant", "value": 0.2, "gamma_l": 0.2, "gamma_m": 0.2},
+    )
+    with pytest.raises(HypothesisViolation, match="gamma_l"):
+        exact_divergence(ConfigPair.from_scenario(bad), 2.0, coupling=False)
