@@ -19,7 +19,6 @@ from typing import Any
 import numpy as np
 
 from .. import dynamics
-from ..errors import HypothesisViolation
 from ..scenario import Scenario
 from .base import CONFIRM_BASE, EXPLORE_BASE, HypothesisResult
 
@@ -87,17 +86,31 @@ def scenario_hypotheses(case: dict[str, Any]) -> list[HypothesisResult]:
         )
     )
     out.append(HypothesisResult("H-noise", lam > 0, f"λ = {lam} > 0 (Σ(t) = λ²υ^{{2t}} I)"))
+    from ..errors import PPADRCError
+    from ..network.from_scenario import hypothesis_report
+
     try:
-        st = dynamics.run_streams(int(case["seed"]), EXPLORE_BASE)
-        adj = dynamics.build_graphs(sc, st["graph"]) if dynamics.graph_is_random(sc) else None
-        if adj is None:
-            adj = dynamics.build_graphs(sc)
-        if sc.allow_violations:
-            sc2 = sc.replace(allow_violations=False)
+        if dynamics.graph_is_random(sc):
+            adj = dynamics.build_graphs(
+                sc, dynamics.run_streams(int(case["seed"]), EXPLORE_BASE)["graph"]
+            )
         else:
-            sc2 = sc
-        dynamics.check_hypotheses(sc2, adj)
-        out.append(HypothesisResult("H-graph", True, "fault condition and repeated reachability"))
-    except HypothesisViolation as exc:
-        out.append(HypothesisResult("H-graph", False, str(exc)))
+            adj = dynamics.build_graphs(sc)
+        rep = hypothesis_report(sc, adj)
+    except PPADRCError as exc:
+        out.append(HypothesisResult("H-graph", False, f"graphs cannot be built: {exc}"))
+        return out
+    msgs = rep.messages()
+    fault_msg = next((m for m in msgs if m.startswith("graph / faulty")), "")
+    reach_msg = next((m for m in msgs if not m.startswith("graph / faulty")), "")
+    out.append(
+        HypothesisResult(
+            "H-graph",
+            rep.ok,
+            f"fault condition ({rep.reading} reading, {rep.centerpoint}: {rep.guarantee}): "
+            + ("ok" if rep.fault.ok else fault_msg)
+            + f"; repeated reachability within {rep.max_window} round(s): "
+            + ("ok" if rep.reachability.ok else reach_msg),
+        )
+    )
     return out
