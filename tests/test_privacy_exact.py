@@ -111,16 +111,23 @@ def test_kernel_linear_case_matches_closed_form():
 # --------------------------------------------------------------------------- numeric integration
 
 
-def _toy_density_pair(x0, delta, gamma, sig, faults, rule):
+def _toy_mean1(x0, gamma, faults, rule):
     """One agent in d = 1, T = 2, faulty messages ``faults``; s(0) = median of the received set
-    {y(0)} ∪ faults (the 1-D centerpoint). ``rule`` chooses the step: 'schedule' (γ fixed),
-    'state' (γ depends on |s − x|), 'true-self' (the set holds x(0) instead of y(0))."""
+    {y(0)} ∪ faults (the 1-D centerpoint). x(1) as a function of y(0) for the rule: 'schedule'
+    (γ fixed), 'state' (γ depends on |s − x|), 'true-self' (the set holds x(0), not y(0))."""
 
     def x1(y0, x):
         pts = [x if rule == "true-self" else y0, *faults]
         s = float(np.median(pts))
         g = gamma if rule != "state" else 0.4 + 0.3 * min(1.0, abs(s - x))
         return g * s + (1 - g) * x
+
+    return x1
+
+
+def _renyi_2d(x0, delta, alpha, sig, x1):
+    """∫∫ p^α q^(1−α) dy0 dy1 by 2-D quadrature of the densities p(y0, y1) = φ(y0 − x0; σ0)
+    φ(y1 − x1(y0, x0); σ1) (q: x0 + δ)."""
 
     def logp(y0, y1, x):
         m1 = x1(y0, x)
@@ -130,35 +137,57 @@ def _toy_density_pair(x0, delta, gamma, sig, faults, rule):
             - math.log(2 * math.pi * sig[0] * sig[1])
         )
 
-    return (lambda a, b: logp(a, b, x0)), (lambda a, b: logp(a, b, x0 + delta))
-
-
-def _renyi_by_quadrature(lp, lq, alpha, box):
-    f = lambda y1, y0: math.exp(alpha * lp(y0, y1) + (1 - alpha) * lq(y0, y1))  # noqa: E731
-    val, err = integrate.dblquad(f, box[0], box[1], box[2], box[3], epsabs=1e-11, epsrel=1e-9)
+    f = lambda y1, y0: math.exp(alpha * logp(y0, y1, x0) + (1 - alpha) * logp(y0, y1, x0 + delta))  # noqa: E731
+    val, _ = integrate.dblquad(f, -12, 12, -12, 12, epsabs=1e-11, epsrel=1e-9)
     return math.log(val) / (alpha - 1)
 
 
-@pytest.mark.parametrize("alpha", [1.5, 2.0, 4.0])
-def test_closed_form_against_numeric_integration_nonlinear(alpha):
+def _renyi_1d_outer(x0, delta, alpha, sig, x1, breaks):
+    """Same integral with the inner (Gaussian) y1 integral in closed form,
+    ∫ φ(y1 − m)^α φ(y1 − m′)^(1−α) dy1 = exp(α(α − 1)(m − m′)²/(2σ1²)), and y0 by quadrature."""
+
+    def f(y0):
+        lp = -((y0 - x0) ** 2) / (2 * sig[0] ** 2)
+        lq = -((y0 - x0 - delta) ** 2) / (2 * sig[0] ** 2)
+        dm = x1(y0, x0) - x1(y0, x0 + delta)
+        inner = alpha * (alpha - 1) * dm**2 / (2 * sig[1] ** 2)
+        return math.exp(alpha * lp + (1 - alpha) * lq + inner) / math.sqrt(2 * math.pi) / sig[0]
+
+    val, _ = integrate.quad(f, -14, 14, points=breaks, limit=400, epsabs=1e-13, epsrel=1e-11)
+    return math.log(val) / (alpha - 1)
+
+
+TOY = dict(x0=0.2, delta=0.5, gamma=0.45, sig=(1.0, 0.8), faults=(-0.3, 0.9))
+
+
+def _closed(alpha):
+    d, g, sig = TOY["delta"], TOY["gamma"], TOY["sig"]
+    return alpha / 2 * (d**2 / sig[0] ** 2 + (1 - g) ** 2 * d**2 / sig[1] ** 2)
+
+
+def test_closed_form_against_2d_numeric_integration_nonlinear():
     """A nonlinear (median with faults) transcript: the Rényi integral of the true densities
     equals the coupling closed form α/2 (δ²/σ₀² + (1−γ)²δ²/σ₁²)."""
-    x0, delta, gamma, sig, faults = 0.2, 0.5, 0.45, (1.0, 0.8), (-0.3, 0.9)
-    lp, lq = _toy_density_pair(x0, delta, gamma, sig, faults, "schedule")
-    num = _renyi_by_quadrature(lp, lq, alpha, (-12, 12, -12, 12))
-    closed = alpha / 2 * (delta**2 / sig[0] ** 2 + (1 - gamma) ** 2 * delta**2 / sig[1] ** 2)
-    assert num == pytest.approx(closed, rel=1e-6)
+    x1 = _toy_mean1(TOY["x0"], TOY["gamma"], TOY["faults"], "schedule")
+    num = _renyi_2d(TOY["x0"], TOY["delta"], 2.0, TOY["sig"], x1)
+    assert num == pytest.approx(_closed(2.0), rel=1e-6)
+
+
+@pytest.mark.parametrize("alpha", [1.5, 2.0, 4.0, 9.0])
+def test_closed_form_against_integration_nonlinear(alpha):
+    x1 = _toy_mean1(TOY["x0"], TOY["gamma"], TOY["faults"], "schedule")
+    num = _renyi_1d_outer(TOY["x0"], TOY["delta"], alpha, TOY["sig"], x1, list(TOY["faults"]))
+    assert num == pytest.approx(_closed(alpha), rel=1e-8)
 
 
 @pytest.mark.parametrize("rule", ["state", "true-self"])
 def test_numeric_integration_shows_where_closed_form_fails(rule):
     """Where the coupling breaks (state-dependent γ; own true state in the set) the true
     divergence differs from the coupling formula."""
-    x0, delta, gamma, sig, faults = 0.2, 0.5, 0.45, (1.0, 0.8), (-0.3, 0.9)
-    lp, lq = _toy_density_pair(x0, delta, gamma, sig, faults, rule)
-    num = _renyi_by_quadrature(lp, lq, 2.0, (-12, 12, -12, 12))
-    closed = 2.0 / 2 * (delta**2 / sig[0] ** 2 + (1 - gamma) ** 2 * delta**2 / sig[1] ** 2)
-    assert abs(num - closed) > 1e-3 * closed
+    x1 = _toy_mean1(TOY["x0"], TOY["gamma"], TOY["faults"], rule)
+    breaks = [-1.3, -0.3, 0.0, 0.9, 1.2, 1.7]
+    num = _renyi_1d_outer(TOY["x0"], TOY["delta"], 2.0, TOY["sig"], x1, breaks)
+    assert abs(num - _closed(2.0)) > 1e-3 * _closed(2.0)
 
 
 # --------------------------------------------------------------------------- presets and paper

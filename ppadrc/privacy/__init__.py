@@ -8,12 +8,20 @@ choices that break the coupling), ``exact`` (exact D_α and the bound's loosenin
 (Lemma 6 vs tight Gaussian-DP composition, CGP→DP), ``cli`` (``ppadrc privacy ...``).
 """
 
+from .auditors import METHODS, AuditResult, audit, paper_fit
 from .coupling import CouplingReport, check_coupling
+from .dp import DPReport, dp_report
 from .exact import ExactResult, exact_divergence
 from .pair import ConfigPair, check_order
 
 __all__ = [
+    "METHODS",
+    "AuditResult",
     "ConfigPair",
+    "DPReport",
+    "audit",
+    "dp_report",
+    "paper_fit",
     "CouplingReport",
     "ExactResult",
     "check_coupling",

@@ -417,3 +417,74 @@ def audit(pair: ConfigPair, method: str, **kw) -> AuditResult:
     if method == "knn":
         return knn(pair, **kw)
     raise ParameterError("method", f"must be one of {METHODS}; got {method!r}")
+
+
+# ------------------------------------------------------------------------------------------
+# the paper's experiment (Section VI-C): "fit the distribution" of all transmitted data
+# ------------------------------------------------------------------------------------------
+
+
+def _renyi_1d(m1, v1, m2, v2, alpha: float) -> np.ndarray:
+    """D_α(N(m1, v1) ‖ N(m2, v2)) elementwise; ∞ where α v2 + (1 − α) v1 <= 0."""
+    va = alpha * v2 + (1.0 - alpha) * v1
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out = alpha * (m1 - m2) ** 2 / (2.0 * va) - (
+            np.log(va) - (1.0 - alpha) * np.log(v1) - alpha * np.log(v2)
+        ) / (2.0 * (alpha - 1.0))
+    return np.where(va > 0, out, np.inf)
+
+
+def paper_fit(
+    pair: ConfigPair,
+    alpha: float = 2.0,
+    runs: int = 1000,
+    *,
+    seed: int = 0,
+    rounds: int | None = None,
+    progress: bool = False,
+) -> dict[str, Any]:
+    """Section VI-C as far as the paper describes it: all transmissions y_i(h) of R runs per
+    configuration, a Gaussian fitted to the data, D_α of the fits. The paper does not say which
+    Gaussian; two readings are computed: ``diagonal`` (independent coordinates, D summed over
+    every coordinate of every round < ``rounds``) and ``per_round`` (a 10-dim Gaussian per round
+    with a pooled covariance, summed over rounds). No guarantee: this shows what such a number
+    can be, next to the exact value."""
+    a = check_order(alpha)
+    R = _check_runs(runs)
+    K = pair.sc.iterations if rounds is None else int(rounds)
+    Ys = []
+    for which in (0, 1):
+        Ys.append(
+            np.array(
+                [
+                    Y.reshape(K, -1)
+                    for _, _, Y, _ in sample_runs(pair, which, seed, R, rounds=K, progress=progress)
+                ]
+            )
+        )
+    A, B = Ys
+    m1, m2 = A.mean(axis=0), B.mean(axis=0)
+    v1, v2 = A.var(axis=0, ddof=1), B.var(axis=0, ddof=1)
+    diag = _renyi_1d(m1, v1, m2, v2, a)
+    per_round = []
+    for h in range(K):
+        d = m1[h] - m2[h]
+        S = (np.cov(A[:, h].T) + np.cov(B[:, h].T)) / 2.0
+        try:
+            per_round.append(a * float(d @ np.linalg.solve(S, d)) / 2.0)
+        except np.linalg.LinAlgError:
+            per_round.append(math.inf)
+    H = well_conditioned_rounds(pair)
+    return {
+        "schema": "ppadrc.privacy_paper_fit/v1",
+        "alpha": a,
+        "runs": R,
+        "rounds": K,
+        "seed": seed,
+        "diagonal_all_rounds": float(diag.sum()),
+        "diagonal_first_H_rounds": float(diag[:H].sum()),
+        "per_round_all_rounds": float(np.sum(per_round)),
+        "per_round_first_H_rounds": float(np.sum(per_round[:H])),
+        "H": H,
+        "diagonal_round0": float(diag[0].sum()),
+    }

@@ -61,8 +61,12 @@ def cmd_audit(args: argparse.Namespace) -> dict[str, Any]:
         kw["progress"] = False
     if kw["progress"]:
         print(f"ppadrc privacy audit: {args.method}, {args.runs} runs", file=sys.stderr)
-    res = audit(pair, args.method, **kw)
-    out = res.to_json()
+    if args.method == "paper-fit":
+        from .auditors import paper_fit
+
+        out = paper_fit(pair, args.alpha, args.runs, seed=args.seed, progress=kw["progress"])
+    else:
+        out = audit(pair, args.method, **kw).to_json()
     ex = exact_divergence(pair, args.alpha, seed=args.seed, coupling=False)
     out["exact_reference"] = {
         "estimate": ex.infinite_hi,
@@ -112,7 +116,9 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     common(a)
     a.add_argument("--runs", type=int, default=200, help="samples per configuration")
     a.add_argument("--alpha", type=float, default=2.0)
-    a.add_argument("--method", choices=["white-box", "gaussian", "knn"], default="white-box")
+    a.add_argument(
+        "--method", choices=["white-box", "gaussian", "knn", "paper-fit"], default="white-box"
+    )
     a.add_argument("--confidence", type=float, default=0.95)
     a.add_argument("--statistic", choices=["y0", "final"], default="y0", help="gaussian only")
     a.add_argument("--no-progress", dest="progress_off", action="store_true")
