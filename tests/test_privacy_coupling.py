@@ -116,3 +116,12 @@ def test_modelling_choices(kw, holds):
     assert ok == holds, err
     if not holds:
         assert err > 1e-4
+
+
+def test_coupling_3d_exact_kernel():
+    """d = 3 (the ``exact`` centerpoint kernel): verified on paper-3d."""
+    sc = load_scenario("paper-3d").replace(iterations=15)
+    xp = sc.initial_states.copy()
+    xp[1] += [0.05, -0.1, 0.02]
+    rep = check_coupling(ConfigPair(sc, sc.initial_states, xp), seed=2, runs=2)
+    assert rep.verified, rep.reason
