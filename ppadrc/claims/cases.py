@@ -46,11 +46,101 @@ def scenario_case(
 _coord = st.floats(-1.0, 1.0, allow_nan=False)
 _far = st.floats(-6.0, 6.0, allow_nan=False)
 
+#: initial-state families (``initial_states(family=...)``)
+STATE_FAMILIES = ("general", "clustered", "coincident", "collinear", "coplanar")
+
+
+@st.composite
+def initial_states(draw, n: int, d: int, family: str | None = None) -> list[list[float]]:
+    """n initial states in R^d from primitives: general position, clustered (two tight
+    clusters), coincident (repeated points), collinear, coplanar (d >= 3); scales 1e-3 ... 1e3."""
+    fams = [f for f in STATE_FAMILIES if f != "coplanar" or d >= 3]
+    family = draw(st.sampled_from(fams)) if family is None else family
+    scale = draw(st.sampled_from([1.0, 1e-3, 1e3]))
+    vec = st.lists(_coord, min_size=d, max_size=d)
+    if family == "general":
+        pts = draw(st.lists(vec, min_size=n, max_size=n))
+    elif family == "clustered":
+        centres = draw(st.lists(vec, min_size=2, max_size=2))
+        offs = draw(st.lists(st.tuples(st.integers(0, 1), vec), min_size=n, max_size=n))
+        pts = [[c + 1e-3 * o for c, o in zip(centres[k], off)] for k, off in offs]
+    elif family == "coincident":
+        base = draw(st.lists(vec, min_size=1, max_size=max(1, n // 2)))
+        idx = draw(st.lists(st.integers(0, len(base) - 1), min_size=n, max_size=n))
+        pts = [base[i] for i in idx]
+    elif family == "collinear":
+        o, v = draw(vec), draw(vec)
+        ts = draw(st.lists(_coord, min_size=n, max_size=n))
+        pts = [[a + t * b for a, b in zip(o, v)] for t in ts]
+    elif family == "coplanar":
+        w = draw(st.lists(_coord, min_size=d - 1, max_size=d - 1))
+        c = draw(_coord)
+        heads = draw(
+            st.lists(st.lists(_coord, min_size=d - 1, max_size=d - 1), min_size=n, max_size=n)
+        )
+        pts = [h + [c - sum(a * b for a, b in zip(w, h))] for h in heads]
+    else:
+        from ..errors import ParameterError
+
+        raise ParameterError("family", f"unknown initial-state family {family!r}")
+    return [[float(scale * v) for v in p] for p in pts]
+
+
+@st.composite
+def graph_sequences(
+    draw, n_normal: int, n_faulty: int, d: int, T: int, violate: str | None = None
+) -> dict[str, Any]:
+    """An explicit graph sequence (``ppadrc.graph_sequence/v1``) at the edge level: per round
+    and normal agent i, its normal in-neighbours (a drawn subset that always contains a
+    spanning-tree parent, so every Ḡ(t) is rooted at agent 0 and the sequence is repeatedly
+    reachable with windows of 1) and its faulty in-neighbours, with the paper's condition
+    n_f (d + 1) < |N_i^in| in every round. ``violate="fault"`` breaks the condition at one
+    round; ``violate="reachability"`` leaves agent n̄ - 1 unheard from in every round."""
+    nb, nf = n_normal, n_faulty
+    rounds = []
+    bad_t = draw(st.integers(0, T - 1)) if violate == "fault" else -1
+    for t in range(T):
+        edges = []
+        for i in range(nb):
+            others = [j for j in range(nb) if j != i]
+            fl = draw(st.lists(st.booleans(), min_size=nf, max_size=nf)) if nf else []
+            n_fi = sum(fl)
+            need = d * n_fi + 1  # |N̄_i^in| > d n_f  <=>  n_f (d + 1) < |N_i^in|
+            if t == bad_t and i == 0 and nf:
+                fl = [True] * nf
+                n_fi = nf
+                need = 0
+            chosen = set()
+            if i > 0:  # spanning tree towards 0: i hears a parent with a smaller index
+                chosen.add(draw(st.integers(0, i - 1)))
+            extra = draw(st.lists(st.booleans(), min_size=len(others), max_size=len(others)))
+            chosen |= {j for j, b in zip(others, extra) if b}
+            if t == bad_t and i == 0 and nf:
+                chosen = set(list(chosen)[: max(0, d * nf - 1)])
+            for j in others:
+                if len(chosen) >= need:
+                    break
+                chosen.add(j)
+            if violate == "reachability":
+                chosen.discard(nb - 1)
+            edges += [[j, i] for j in sorted(chosen)]
+            edges += [[nb + f, i] for f in range(nf) if fl[f]]
+        rounds.append(edges)
+    return {
+        "format": "ppadrc.graph_sequence/v1",
+        "n": nb + nf,
+        "T": T,
+        "edge": "sender,receiver",
+        "rounds": rounds,
+    }
+
 
 @st.composite
 def adversarial_scenarios(draw, d: int | None = None, max_T: int = 40) -> dict[str, Any]:
     """Scenario JSON within the paper's hypotheses as printed (no self; eq. ``eq:neighbor``
-    n_f (d+1) < |N_i^in| on the complete graph), with Byzantine agents placed anywhere."""
+    n_f (d+1) < |N_i^in|; repeated reachability), with Byzantine agents placed anywhere, on the
+    complete graph or an explicit edge-level graph sequence; parameters over their admissible
+    range: υ ∈ (0, 1), γ_l ∈ (1 - υ, 1), γ_m ∈ [γ_l, 1), λ > 0, β any non-empty subset."""
     d = draw(st.sampled_from([2, 2, 2, 3])) if d is None else d
     nb = draw(st.integers(d + 2, 8))
     # complete graph: |N_i^in| = n̄ - 1 + n_f, condition n_f (d + 1) < n̄ - 1 + n_f; in d = 3
@@ -63,7 +153,7 @@ def adversarial_scenarios(draw, d: int | None = None, max_T: int = 40) -> dict[s
     if nf_min > nf_max:
         nb, nf_min, nf_max = 8, 1, 2
     nf = draw(st.integers(nf_min, nf_max))
-    x0 = draw(st.lists(st.lists(_coord, min_size=d, max_size=d), min_size=nb, max_size=nb))
+    x0 = draw(initial_states(nb, d))
     kind = draw(
         st.sampled_from(
             ["fixed", "uniform_box", "equivocate", "adaptive_target", "adaptive_outward"]
@@ -79,23 +169,37 @@ def adversarial_scenarios(draw, d: int | None = None, max_T: int = 40) -> dict[s
     elif kind == "equivocate":
         strat = {"kind": kind, "points": draw(st.lists(vec, min_size=1, max_size=3))}
     elif kind == "adaptive_target":
-        strat = {"kind": kind, "target": draw(vec), "factor": draw(st.sampled_from([1.0, 3.0]))}
+        strat = {"kind": kind, "target": draw(vec), "factor": draw(st.floats(0.5, 5.0))}
     else:
-        strat = {"kind": kind, "factor": draw(st.sampled_from([2.0, 10.0]))}
-    ups = draw(st.sampled_from([0.6, 0.75, 0.9]))
-    lam = draw(st.sampled_from([0.25, 1.0, 2.0, 3.0]))
-    gl = draw(st.sampled_from([g for g in (0.5, 0.6, 0.8, 0.9) if g > 1 - ups]))
-    noisy = draw(st.sampled_from([None, [d - 1]]))
+        strat = {"kind": kind, "factor": draw(st.floats(1.0, 10.0))}
+    ups = draw(st.one_of(st.sampled_from([0.6, 0.75, 0.9]), st.floats(0.05, 0.999)))
+    gl = draw(st.floats(1 - ups, 0.999, exclude_min=True))
+    uniform_steps = draw(st.booleans())
+    gm = draw(st.floats(gl, 0.999)) if uniform_steps else gl
+    lam = draw(st.one_of(st.sampled_from([0.25, 1.0, 2.0, 3.0]), st.floats(1e-3, 10.0)))
+    noisy = draw(
+        st.one_of(st.none(), st.lists(st.integers(0, d - 1), min_size=1, max_size=d, unique=True))
+    )
+    T = draw(st.integers(5, max_T))
+    if d == 2 and draw(st.booleans()):
+        graph = {"kind": "explicit", "sequence": draw(graph_sequences(nb, nf, d, min(T, 12)))}
+    else:
+        graph = {"kind": "complete"}
+    step = (
+        {"kind": "uniform", "gamma_l": gl, "gamma_m": gm}
+        if uniform_steps
+        else {"kind": "constant", "value": gl, "gamma_l": gl, "gamma_m": gl}
+    )
     return {
         "schema": "ppadrc.scenario/v1",
         "name": "generated-adversarial",
         "dimension": d,
         "initial_states": x0,
         "faulty": {"count": nf, "strategy": strat if nf else {"kind": "silent"}},
-        "graph": {"kind": "complete"},
-        "noise": {"scale": lam, "decay": ups, "dims": noisy},
-        "step_size": {"kind": "constant", "value": gl, "gamma_l": gl, "gamma_m": gl},
-        "iterations": draw(st.integers(5, max_T)),
+        "graph": graph,
+        "noise": {"scale": lam, "decay": ups, "dims": sorted(noisy) if noisy else None},
+        "step_size": step,
+        "iterations": T,
         "runs": 100,
         "centerpoint": "exact2d" if d == 2 else "exact",
         "include_self": False,

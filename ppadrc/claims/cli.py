@@ -24,6 +24,7 @@ def _cmd_verify(args: argparse.Namespace) -> dict[str, Any]:
         alpha=args.alpha,
         stored_dir=args.counterexamples,
         progress=not args.no_progress,
+        workers=args.workers,
     )
     if args.store:
         _store(table)
@@ -87,6 +88,7 @@ def add_parsers(sub: argparse._SubParsersAction) -> None:
     )
     v.add_argument("--store", action="store_true", help="copy refuted reports to counterexamples/")
     v.add_argument("--readme", default=None, help="update the verdict table in this README")
+    v.add_argument("--workers", type=int, default=1, help="claims checked in parallel processes")
     v.add_argument("--no-progress", action="store_true")
     v.set_defaults(func=_cmd_verify)
 

@@ -12,11 +12,19 @@ from hypothesis.strategies import one_of as st_one_of
 from ..geometry.hull import (
     boundary_hausdorff_distance,
     diameter,
+    distance_to_hull,
     hull_C,
     hull_contains,
 )
 from .base import Claim, Evidence, Hypothesis, HypothesisResult
-from .sampling import finals, scenario_hypotheses, scenario_of, xi
+from .sampling import (
+    RESIDUAL_BETA,
+    finals,
+    scenario_hypotheses,
+    scenario_of,
+    xi,
+    xi_residual,
+)
 from .stats import (
     clopper_pearson_lower,
     clopper_pearson_upper,
@@ -362,13 +370,15 @@ class T2(_ScenarioClaim):
         return score, {"mu": mu.tolist(), "cov": cov.tolist(), "chi": best}
 
     def confirm(self, case, params, alpha):
-        x = xi(case, "confirm")
+        x, r = xi_residual(case, "confirm")
         mu, inv = np.array(params["mu"]), np.linalg.inv(np.array(params["cov"]))
         c = x - mu
         d2 = np.einsum("ri,ij,rj->r", c, inv, c)
         chi = float(params["chi"])
         d = x.shape[1]
-        k = int(np.count_nonzero(d2 <= chi))
+        # D_M(ξ) <= sqrt(χ) implies D_M(ξ_T) <= sqrt(χ) + r_T sqrt(λ_max(Σ⁻¹))
+        lmax = float(np.linalg.eigvalsh(inv)[-1])
+        k = int(np.count_nonzero(np.sqrt(d2) <= math.sqrt(chi) + r * math.sqrt(lmax)))
         ucb = clopper_pearson_upper(k, d2.size, alpha)
         return Evidence(
             estimate={"P[D_M²<=χ]": k / d2.size},
@@ -408,9 +418,15 @@ class L4Mean(_ScenarioClaim):
         return score, {"w": p["w"], "h": p["h"]}
 
     def confirm(self, case, params, alpha):
-        return confirm_mean_in_hull(
-            xi(case, "confirm"), np.array(params["w"]), float(params["h"]), alpha, "ξ", {}
+        x, r = xi_residual(case, "confirm")
+        w = np.array(params["w"])
+        # w·ξ >= w·ξ_T - r_T: shifting every sample by -r_T along w keeps the lower bound valid
+        ev = confirm_mean_in_hull(
+            x - r[:, None] * w[None, :], w, float(params["h"]), alpha, "ξ", {}
         )
+        ev.details["residual_max"] = float(r.max())
+        ev.details["residual_beta_per_run"] = RESIDUAL_BETA
+        return ev
 
 
 class L4Variance(_ScenarioClaim):
@@ -436,17 +452,21 @@ class L4Variance(_ScenarioClaim):
     def confirm(self, case, params, alpha):
         sc = scenario_of(case)
         k = int(params["k"])
-        s2, lcb = variance_lower_bound(xi(case, "confirm")[:, k], alpha)
+        x, r = xi_residual(case, "confirm")
+        s2, lcb_T = variance_lower_bound(x[:, k], alpha)
+        # ||ξ_k - ξ_T,k||_L2 <= max r_T, so sd(ξ_k) >= sd(ξ_T,k) - max r_T (Minkowski)
+        lcb = max(0.0, math.sqrt(max(lcb_T, 0.0)) - float(r.max())) ** 2
         b = _sigma_b2(sc)
         return Evidence(
-            {"var(ξ_k)": s2},
-            {"lower": lcb},
+            {"var(ξ_T,k)": s2},
+            {"lower var(ξ_k)": lcb},
             {"λ²/(1-υ²)": b},
             b - lcb,
-            "min(chi-square, fourth-moment asymptotic) one-sided lower bound",
+            "min(chi-square, fourth-moment asymptotic) one-sided lower bound of var(ξ_T,k), "
+            "lowered by the residual |ξ - ξ_T| <= r_T",
             alpha,
-            int(xi(case, "confirm").shape[0]),
-            {"k": k},
+            int(x.shape[0]),
+            {"k": k, "residual_max": float(r.max()), "residual_beta_per_run": RESIDUAL_BETA},
         )
 
 
@@ -493,9 +513,10 @@ class L5(_ScenarioClaim):
 
     def confirm(self, case, params, alpha):
         sc = scenario_of(case)
-        x = xi(case, "confirm")[:, int(params["k"])]
+        xs, r = xi_residual(case, "confirm")
+        x = xs[:, int(params["k"])]
         c, mu, e = float(params["c"]), float(params["mu"]), float(params["e"])
-        k = int(np.count_nonzero(np.abs(x - mu) <= c + e))
+        k = int(np.count_nonzero(np.abs(x - mu) <= c + e + r))
         ucb = clopper_pearson_upper(k, x.size, alpha / 2)
         claimed = 1 - _sigma_b2(sc) / (c * c)
         return Evidence(
@@ -618,9 +639,14 @@ class T3Probability(_ScenarioClaim):
 
     def confirm(self, case, params, alpha):
         sc = scenario_of(case)
-        x = xi(case, "confirm")
+        x, res = xi_residual(case, "confirm")
         r = params["r"]
-        inside = hull_contains(hull_C(sc.initial_states, sc.noisy_dims, r), x)
+        C = hull_C(sc.initial_states, sc.noisy_dims, r)
+        inside = hull_contains(C, x)
+        # ξ ∈ C implies dist(ξ_T, C) <= r_T: count those too (upper bound of P{ξ ∈ C})
+        for q in np.flatnonzero(~inside):
+            if res[q] > 0 and distance_to_hull(C, x[q]) <= res[q]:
+                inside[q] = True
         k = int(np.count_nonzero(inside))
         ucb = clopper_pearson_upper(k, x.shape[0], alpha / 2)
         claimed = self._bound(sc, [lk - ek for lk, ek in zip(params["l"], params["e"])], r)

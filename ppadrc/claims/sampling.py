@@ -114,3 +114,39 @@ def scenario_hypotheses(case: dict[str, Any]) -> list[HypothesisResult]:
         )
     )
     return out
+
+
+#: per-run probability allowed for the residual bound to fail (added to each test's error rate:
+#: R runs add at most R * RESIDUAL_BETA, e.g. 4e-10 for 400 runs)
+RESIDUAL_BETA = 1e-12
+
+
+def xi_residual(case: dict[str, Any], phase: str) -> tuple[np.ndarray, np.ndarray]:
+    """(ξ_T, r_T): ξ_T = x̄(T) averaged over agents (R, d), and per run a bound r_T (R,) with
+    ``||ξ - ξ_T|| <= r_T`` for the limit ξ = lim x_i(t), except with probability
+    <= RESIDUAL_BETA per run.
+
+    Why: every later state stays in the convex hull of the normal agents' later noisy
+    transmissions (Lemma 1; the engine verifies every centerpoint's depth), so the normal states
+    after T stay within conv(x̄(T)) enlarged by the sum over t >= T of max_i ||η_i(t)||, and
+    ξ_T is in conv(x̄(T)). Hence ||ξ - ξ_T|| <= D(T) + Σ_{t>=T} max_i ||η_i(t)||, D(T) the
+    largest disagreement at T; the Gaussian norm tail ||η|| <= σ(t)(√k + √(2 log(1/β_t)))
+    with β_t = β 6 / (π² n̄ (t - T + 1)²) (union bound over agents and rounds) gives the sum.
+    Claims about ξ widen their comparisons by r_T, so an unconverged horizon cannot refute."""
+    import math
+
+    f = finals(case, phase)
+    sc = scenario_of(case)
+    diff = f[:, :, None, :] - f[:, None, :, :]
+    dis = np.sqrt(np.max(np.sum(diff * diff, axis=-1), axis=(1, 2)))
+    k = len(sc.noisy_dims)
+    lam, ups, T, nb = sc.noise_scale, sc.noise_decay, sc.iterations, sc.n_normal
+    tail = 0.0
+    if lam > 0 and k > 0:
+        for j in range(0, 100000):
+            beta_t = RESIDUAL_BETA * 6.0 / (math.pi**2 * nb * (j + 1) ** 2)
+            term = lam * ups ** (T + j) * (math.sqrt(k) + math.sqrt(2.0 * math.log(1.0 / beta_t)))
+            tail += term
+            if term < 1e-18 * max(tail, 1e-300):
+                break
+    return f.mean(axis=1), dis + tail

@@ -137,6 +137,7 @@ def verify(
     alpha: float = DEFAULT_ALPHA,
     stored_dir: str | Path | None = "counterexamples",
     progress: bool = True,
+    workers: int = 1,
 ) -> dict[str, Any]:
     """Run the selected claims; returns the verdict table (JSON-able) and writes reports."""
     import sys
@@ -144,92 +145,69 @@ def verify(
     from .stats import _check_alpha
 
     _check_alpha(alpha)
-    p = profile_settings(profile)
+    profile_settings(profile)
+    if not isinstance(workers, int) or workers < 1:
+        from ..errors import ParameterError
+
+        raise ParameterError("workers", f"must be an int >= 1; got {workers!r}")
     claims = select(claim_ids)
     user_case = None
     if scenario is not None:
         from ..scenario import load_scenario
 
         sc = load_scenario(scenario)  # ParameterError / HypothesisViolation on bad input
+        if not sc.allow_violations:  # out-of-hypothesis graphs: a clear error, nothing written
+            from .. import dynamics
+            from ..network.from_scenario import hypothesis_report
+
+            rng = dynamics.run_streams(seed, 0)["graph"] if dynamics.graph_is_random(sc) else None
+            hypothesis_report(sc, dynamics.build_graphs(sc, rng)).raise_if_violated()
         user_case = scenario_case(sc.to_json(), seed, _confirm_seed(seed, 0), profile)
     n_mc = sum(1 for c in claims if c.monte_carlo) or 1
     a_claim = bonferroni(alpha, n_mc)
     out_dir = Path(out) if out is not None else None
-    rows = []
     t_all = time.perf_counter()
-    for idx, claim in enumerate(claims):
-        t0 = time.perf_counter()
-        if progress:
-            print(f"verify [{idx + 1}/{len(claims)}] {claim.id} ...", file=sys.stderr, flush=True)
-        a = a_claim if claim.monte_carlo else 0.0
-        tried = 0
-        if user_case is not None:
-            if _is_scenario_claim(claim):
-                case = dict(user_case, confirm_seed=_confirm_seed(seed, idx))
-                verdict, params = claim.check(case, a or 0.5)
-                tried = 1
-            else:
-                case, params = {"kind": "scenario", "scenario": user_case["scenario"]}, {}
-                verdict = Verdict(
-                    claim.id,
-                    "inapplicable",
-                    failed_hypotheses=[
-                        HypothesisResult("H-scenario", False, "the claim is not about a scenario")
-                    ],
-                )
-        else:
-            cands = _candidates(claim, profile, seed, fresh, stored_dir, idx)
-            db = (out_dir or Path(".")) / ".hypothesis-verify"
-            best = _search(claim, cands, p["examples"], seed + idx, fresh, db, profile)
-            tried = best["tried"]
-            if best["case"] is None:
-                case, params = {}, {}
-                verdict = Verdict(
-                    claim.id,
-                    "inapplicable",
-                    failed_hypotheses=[
-                        HypothesisResult("H-any", False, f"no applicable case in {tried} tried")
-                    ],
-                )
-            else:
-                case = dict(best["case"])
-                if case.get("kind") == "scenario":
-                    case["confirm_seed"] = _confirm_seed(seed, idx)
-                verdict, params = claim.check(case, a or 0.5, params=best["params"])
-        elapsed = time.perf_counter() - t0
-        report_path = None
-        if out_dir is not None:
-            rep = make_report(
-                claim,
-                verdict,
-                case,
-                params,
-                a or 0.5,
-                {
-                    "profile": profile,
-                    "seed": seed,
-                    "alpha_run": alpha,
-                    "k_tests": n_mc,
-                    "fresh": fresh,
-                    "examples_tried": tried,
-                    "scenario": scenario,
-                },
-            )
-            report_path = str(write_report(rep, out_dir / "reports" / f"{_fname(claim.id)}.json"))
-        rows.append(
-            {
-                "claim": claim.id,
-                "number": claim.number,
-                "label": claim.label,
-                "verdict": verdict.status,
-                "margin": verdict.margin,
-                "alpha": a,
-                "examples_tried": tried,
-                "time_s": round(elapsed, 3),
-                "report": report_path,
-                "note": _note(verdict),
-            }
+    jobs = [
+        dict(
+            claim_id=c.id,
+            idx=i,
+            profile=profile,
+            seed=seed,
+            fresh=fresh,
+            user_case=user_case,
+            out_dir=None if out_dir is None else str(out_dir),
+            alpha=alpha,
+            a_claim=a_claim,
+            n_mc=n_mc,
+            stored_dir=None if stored_dir is None else str(stored_dir),
+            scenario=scenario,
         )
+        for i, c in enumerate(claims)
+    ]
+    rows: list[dict[str, Any]] = [None] * len(jobs)  # type: ignore[list-item]
+    if workers <= 1:
+        for i, job in enumerate(jobs):
+            if progress:
+                print(
+                    f"verify [{i + 1}/{len(jobs)}] {job['claim_id']} ...",
+                    file=sys.stderr,
+                    flush=True,
+                )
+            rows[i] = _verify_one(**job)
+    else:
+        from concurrent.futures import ProcessPoolExecutor, as_completed
+
+        with ProcessPoolExecutor(max_workers=workers) as ex:
+            futs = {ex.submit(_verify_one, **job): i for i, job in enumerate(jobs)}
+            for k, fut in enumerate(as_completed(futs)):
+                i = futs[fut]
+                rows[i] = fut.result()
+                if progress:
+                    print(
+                        f"verify [{k + 1}/{len(jobs)}] {rows[i]['claim']}: {rows[i]['verdict']}",
+                        file=sys.stderr,
+                        flush=True,
+                    )
     table = {
         "schema": "ppadrc.verify/v1",
         "profile": profile,
@@ -249,6 +227,97 @@ def verify(
         atomic_write_text(out_dir / "verdicts.json", json.dumps(table, indent=1) + "\n")
         atomic_write_text(out_dir / "verdicts.md", verdict_markdown(table))
     return table
+
+
+def _verify_one(
+    *,
+    claim_id,
+    idx,
+    profile,
+    seed,
+    fresh,
+    user_case,
+    out_dir,
+    alpha,
+    a_claim,
+    n_mc,
+    stored_dir,
+    scenario,
+) -> dict[str, Any]:
+    """One row of the verdict table (runs in a worker process when ``workers`` > 1)."""
+    from .registry import get_claim
+
+    claim = get_claim(claim_id)
+    p = profile_settings(profile)
+    out_dir = Path(out_dir) if out_dir is not None else None
+    t0 = time.perf_counter()
+    a = a_claim if claim.monte_carlo else 0.0
+    tried = 0
+    if user_case is not None:
+        if _is_scenario_claim(claim):
+            case = dict(user_case, confirm_seed=_confirm_seed(seed, idx))
+            verdict, params = claim.check(case, a or 0.5)
+            tried = 1
+        else:
+            case, params = {"kind": "scenario", "scenario": user_case["scenario"]}, {}
+            verdict = Verdict(
+                claim.id,
+                "inapplicable",
+                failed_hypotheses=[
+                    HypothesisResult("H-scenario", False, "the claim is not about a scenario")
+                ],
+            )
+    else:
+        cands = _candidates(claim, profile, seed, fresh, stored_dir, idx)
+        db = (out_dir or Path(".")) / ".hypothesis-verify"
+        best = _search(claim, cands, p["examples"], seed + idx, fresh, db, profile)
+        tried = best["tried"]
+        if best["case"] is None:
+            case, params = {}, {}
+            verdict = Verdict(
+                claim.id,
+                "inapplicable",
+                failed_hypotheses=[
+                    HypothesisResult("H-any", False, f"no applicable case in {tried} tried")
+                ],
+            )
+        else:
+            case = dict(best["case"])
+            if case.get("kind") == "scenario":
+                case["confirm_seed"] = _confirm_seed(seed, idx)
+            verdict, params = claim.check(case, a or 0.5, params=best["params"])
+    elapsed = time.perf_counter() - t0
+    report_path = None
+    if out_dir is not None:
+        rep = make_report(
+            claim,
+            verdict,
+            case,
+            params,
+            a or 0.5,
+            {
+                "profile": profile,
+                "seed": seed,
+                "alpha_run": alpha,
+                "k_tests": n_mc,
+                "fresh": fresh,
+                "examples_tried": tried,
+                "scenario": scenario,
+            },
+        )
+        report_path = str(write_report(rep, out_dir / "reports" / f"{_fname(claim.id)}.json"))
+    return {
+        "claim": claim.id,
+        "number": claim.number,
+        "label": claim.label,
+        "verdict": verdict.status,
+        "margin": verdict.margin,
+        "alpha": a,
+        "examples_tried": tried,
+        "time_s": round(elapsed, 3),
+        "report": report_path,
+        "note": _note(verdict),
+    }
 
 
 def _fname(claim_id: str) -> str:
