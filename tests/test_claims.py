@@ -26,6 +26,7 @@ EXPECTED_IDS = {
     "T3-hausdorff",
     "T3-probability",
     "L6",
+    "T4",
 }
 
 
