@@ -152,8 +152,10 @@ def build_parser() -> argparse.ArgumentParser:
     m.set_defaults(func=_cmd_simulate)
 
     from .claims.cli import add_parsers as add_claims_parsers
+    from .privacy.cli import add_parser as add_privacy_parser
 
     add_claims_parsers(sub)
+    add_privacy_parser(sub)
     return p
 
 
