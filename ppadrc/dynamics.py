@@ -20,7 +20,9 @@ guaranteed depth exists stops the run with :class:`~ppadrc.errors.DegenerateInpu
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
+from fractions import Fraction
 
 import numpy as np
 from numba import njit
@@ -37,7 +39,8 @@ STREAMS = ("graph", "noise", "faults", "steps")
 #: Version of the results: bump whenever a change makes any run (scenario, seed, run index)
 #: produce different bits (kernel, random draws, fault rules, centerpoint kernels). Checkpoints
 #: record it (``ppadrc.montecarlo``), so a resume never mixes results of different versions.
-KERNEL_VERSION = 1
+#: 2: σ(t) correctly rounded (was numpy's ``power``).
+KERNEL_VERSION = 2
 
 #: A centerpoint whose real depth region contains no floating-point point is accepted only
 #: within this distance of the region, relative to the set's largest |coordinate| (2**-40,
@@ -48,8 +51,42 @@ ROUNDING_TOL_REL = 2.0**-40
 
 
 def noise_sd(sc: Scenario) -> np.ndarray:
-    """σ(t) = λ υ^t for t = 0..T-1 (the noise standard deviation; Σ(t) = σ(t)² I)."""
-    return sc.noise_scale * np.power(sc.noise_decay, np.arange(sc.iterations, dtype=np.float64))
+    """σ(t) = λ υ^t for t = 0..T-1 (the noise standard deviation; Σ(t) = σ(t)² I).
+
+    Each σ(t) is the correctly rounded double of the exact real λυ^t (for the doubles λ, υ of
+    the scenario), so it does not depend on the CPU or the library computing powers (numpy's
+    vectorised ``power`` differs from the C library's ``pow`` by an ulp in about 5% of the
+    t = 0..1999 here, and neither is correctly rounded). Prefix-stable in T by construction."""
+    return _noise_sd(float(sc.noise_scale), float(sc.noise_decay), int(sc.iterations)).copy()
+
+
+@functools.lru_cache(maxsize=32)
+def _noise_sd(lam: float, ups: float, T: int, bits: int = 128) -> np.ndarray:
+    # λυ^t = ln·an^t / (ld·2^(s t)) exactly (λ = ln/ld, υ = an/2^s as binary fractions). Track
+    # it in an integer interval [lo, hi]·2^-e kept to ~``bits`` bits (floor/ceil on every
+    # truncation); when both ends round to the same double, that is the correctly rounded
+    # value (rounding is monotone). Otherwise (probability ~t·2^-75) use the exact fraction.
+    out = np.zeros(T)
+    if lam == 0.0:
+        return out
+    an, ad = ups.as_integer_ratio()
+    ln, ld = lam.as_integer_ratio()
+    s, e = ad.bit_length() - 1, ld.bit_length() - 1
+    lo = hi = ln
+    for t in range(T):
+        a = lo / (1 << e) if e >= 0 else float(lo << -e)
+        b = hi / (1 << e) if e >= 0 else float(hi << -e)
+        if a != b:
+            a = float(Fraction(ln * an**t, ld * ad**t))
+        out[t] = a
+        if b == 0.0:  # λυ^t decreases: every later value rounds to 0 too
+            break
+        lo, hi, e = lo * an, hi * an, e + s
+        excess = lo.bit_length() - bits
+        if excess > 0:
+            lo, hi, e = lo >> excess, -((-hi) >> excess), e - excess
+    out.flags.writeable = False
+    return out
 
 
 def run_streams(seed: int, run: int) -> dict[str, np.random.Generator]:
@@ -293,6 +330,40 @@ class Transcript:
     adj: np.ndarray | None = None
     n_approx: int = 0
     max_violation: float = 0.0
+
+
+def centerpoint_of_received_set(points: np.ndarray) -> tuple[np.ndarray, int, int, float, float]:
+    """s_i(t) exactly as the kernel computes it for one received set (m, d), d = 2, 3, in the
+    order given: (s, exact depth, guaranteed depth k = ceil(m/(d+1)), violation, scale).
+
+    violation is 0 when depth >= k, else the kernel's bound on the distance of s to the depth
+    region D_k (accepted iff <= ROUNDING_TOL_REL * scale; scale = max |coordinate|). For
+    replaying or checking a transcript (tests/reference.py uses it to tie the recorded s_i(t)
+    to the received set it re-assembles)."""
+    pts = np.ascontiguousarray(points, dtype=np.float64)
+    if pts.ndim != 2 or pts.shape[1] not in (2, 3) or pts.shape[0] < 1:
+        raise ParameterError("points", f"must have shape (m >= 1, d in (2, 3)); got {pts.shape}")
+    m, d = pts.shape
+    s = np.empty(d)
+    if d == 2:
+        cap = m
+        dep, viol, scale, k = centerpoint_2d(
+            pts.copy(),
+            m,
+            np.empty((5, 4 + cap * (cap - 1))),
+            np.empty(cap, dtype=np.int64),
+            np.empty(cap),
+            np.empty(cap, dtype=np.int64),
+            np.zeros((cap, cap), dtype=np.int64),
+            np.zeros((cap, cap), dtype=np.int64),
+            np.empty(cap),
+            np.empty(cap),
+            s,
+        )
+    else:
+        dep, k, viol = centerpoint_3d(pts.copy(), m, s)
+        scale = np.abs(pts).max()
+    return s, int(dep), int(k), float(viol), float(scale)
 
 
 def _kernel_args(sc: Scenario):

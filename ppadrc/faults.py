@@ -4,18 +4,28 @@ A faulty agent may send a different vector to each normal out-neighbour at every
 strategy is a deterministic function of (round t, recipient r, what it has observed — the
 transmitted noisy states y(t) of the round — and its own RNG stream). The per-run RNG draws are
 made up front (``draw_fault_randomness``) so that the dynamics kernel is a pure function of its
-array inputs; the message rule itself is :func:`faulty_message` (numba), shared by the kernel and
-by :func:`messages_for_round` (the pure-Python reference used in tests).
+array inputs; the message rule itself is :func:`faulty_message` (numba), used by the kernel and
+by :func:`messages_for_round`. ``tests/reference.py`` re-implements the rules from this
+docstring alone and must agree bit for bit.
 
-Kinds (scenario ``faulty.strategy.kind``) and their codes:
+Kinds (scenario ``faulty.strategy.kind``), codes and message of faulty agent f to normal
+recipient r at round t. Floating point is evaluated exactly in the order written, coordinate by
+coordinate (k = 0..d-1); ȳ_k = (Σ_j y_jk) / n̄ with the sum taken in ascending j from 0.0;
+‖v‖ = sqrt(Σ_k v_k²) with the sum in ascending k from 0.0:
 
-0 ``fixed``            msg = point
-1 ``uniform_box``      msg = low + (high - low) * U[t, f, r]   (fresh per round and recipient)
-2 ``equivocate``       msg = points[(r + t) % k]                (different per recipient)
-3 ``adaptive_target``  msg = ȳ + factor * spread * (target - ȳ)/|target - ȳ|, with ȳ the mean
-                       and spread the max distance to ȳ of the round's transmitted normal states
-4 ``adaptive_outward`` msg_r = ȳ + factor * (y_r - ȳ)  (pushes each recipient outward)
+0 ``fixed``            msg_k = point_k
+1 ``uniform_box``      msg_k = low_k + (high_k - low_k) * U[t, f, r, k]   (U uniform on [0, 1),
+                       fresh per round, faulty agent, recipient and coordinate)
+2 ``equivocate``       msg = points[(r + t) % len(points)]   (different per recipient)
+3 ``adaptive_target``  msg_k = ȳ_k + (factor * max(spread, 1e-12)) * u_k, with
+                       spread = max_j ‖y_j - ȳ‖ (0.0 if no j), u_k = (target_k - ȳ_k) / ‖target - ȳ‖
+                       (u = 0 when target = ȳ); drags centerpoints toward the target, by at least
+                       factor·1e-12 even when the transmitted states have collapsed
+4 ``adaptive_outward`` msg_k = ȳ_k + factor * (y_rk - ȳ_k)   (pushes each recipient outward)
 5 ``silent``           crash: sends nothing
+
+``factor`` defaults to 2.0. A faulty agent sends only to the normal agents it is linked to in
+G(t) (``adj[t, r, f]``); the rule above is evaluated for those.
 """
 
 from __future__ import annotations
@@ -91,11 +101,13 @@ def faulty_message(code, params, factor, U, t, f, r, y, out):
             for j in range(nb):
                 s = 0.0
                 for k in range(d):
-                    s += (y[j, k] - ybar[k]) ** 2
+                    dv = y[j, k] - ybar[k]
+                    s += dv * dv
                 spread = max(spread, math.sqrt(s))
             nrm = 0.0
             for k in range(d):
-                nrm += (params[0, k] - ybar[k]) ** 2
+                dv = params[0, k] - ybar[k]
+                nrm += dv * dv
             nrm = math.sqrt(nrm)
             for k in range(d):
                 u = (params[0, k] - ybar[k]) / nrm if nrm > 0 else 0.0

@@ -1,104 +1,66 @@
-"""Algorithm 1 kernel: reference agreement, safety without noise, determinism, bad input."""
+"""Algorithm 1 kernel: safety without noise, transcripts, determinism, prefix stability in T,
+bad input. Agreement with the independent reference of Algorithm 1 is tests/test_reference.py."""
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
+from hypothesis import event, given, settings
 
+from conftest import examples
 from ppadrc import dynamics
-from ppadrc.errors import HypothesisViolation, ParameterError
-from ppadrc.faults import messages_for_round
-from ppadrc.geometry.exact2d import exact2d_batch
+from ppadrc.errors import DegenerateInputError, HypothesisViolation, ParameterError
 from ppadrc.geometry.hull import hull_contains
 from ppadrc.montecarlo import simulate
 from ppadrc.scenario import load_scenario
 from ppadrc.testing.strategies import scenarios
 
 
-def reference_run(sc, seed, run):
-    """Plain-Python Algorithm 1 on the same random inputs (loops over agents, one centerpoint
-    call per set): the kernel must agree to the last bit."""
-    inp = dynamics.build_run_inputs(sc, seed, run)
-    x = sc.initial_states.copy()
-    nb, d = x.shape
-    strat = sc.faulty.get("strategy", {"kind": "silent"})
-    sd = dynamics.noise_sd(sc)
-    for t in range(sc.iterations):
-        sig = sd[t]
-        eta = np.zeros_like(x)
-        for kk, k in enumerate(sc.noisy_dims):
-            eta[:, k] = sig * inp.z[t, :, kk]
-        y = x + eta
-        msgs = messages_for_round(strat, inp.fault_u, t, y, sc.n_faulty)
-        xn = np.empty_like(x)
-        for i in range(nb):
-            rows = [y[j] for j in range(nb) if inp.adj[t, i, j] or (sc.include_self and j == i)]
-            rows += [
-                msgs[f, i]
-                for f in range(sc.n_faulty)
-                if inp.adj[t, i, nb + f] and not np.isnan(msgs[f, i, 0])
-            ]
-            if rows:
-                s, _, _ = exact2d_batch(np.array(rows)[None], strict=False)
-                s = s[0]
-            else:
-                s = x[i]
-            g = inp.gamma[t, i]
-            xn[i] = g * s + (1.0 - g) * x[i]
-        x = xn
-    return x
+def run_or_stop(sc, seed, run=0, **kw):
+    """dynamics.run; a run stopped with DegenerateInputError (no representable centerpoint
+    found, findings F2/F5; the centerpoint kernels' domain) is counted as an event."""
+    try:
+        return dynamics.run(sc, seed=seed, run_index=run, **kw)
+    except DegenerateInputError:
+        event("kernel stopped: DegenerateInputError")
+        return None
 
 
-@settings(max_examples=40)
-@given(scenarios(d=2, max_iterations=25), st.integers(0, 3))
-def test_kernel_matches_reference(sc, run):
-    tr = dynamics.run(sc, seed=5, run_index=run)
-    assert np.array_equal(tr.final, reference_run(sc, 5, run))
-
-
-@settings(max_examples=60)
 @given(scenarios(d=2, noise=False, max_iterations=30))
 def test_safety_without_noise(sc):
     """Noise off, faults within the guarantee: every x_i(t) and s_i(t) stays in the convex hull
-    of the normal initial states (deterministic; LP membership tolerance 1e-9)."""
+    of the normal initial states (deterministic; LP membership tolerance 1e-9, which also covers
+    the rounding-level centerpoints, within 2**-40 relative of the depth region)."""
     tr = dynamics.run(sc, seed=1, run_index=0)
     pts = np.concatenate([tr.X.reshape(-1, 2), tr.S.reshape(-1, 2), tr.final])
     assert hull_contains(sc.initial_states, pts, tol=1e-9).all()
-    assert tr.n_approx == 0 or tr.max_violation <= dynamics.ROUNDING_TOL_REL
-    # the exact depth of every centerpoint exceeds the number of faulty messages it saw, except
-    # where the depth region held no floating-point point (then s is within rounding of it)
-    n_f = (~np.isnan(tr.F[..., 0])).sum(axis=1)  # (K, n̄)
-    approx = ~np.isnan(tr.violation)
-    assert np.all((tr.depth > n_f) | approx)
-    scale = max(np.abs(tr.Y).max(), np.abs(np.nan_to_num(tr.F)).max(initial=0.0))
-    assert np.all(tr.violation[approx] <= dynamics.ROUNDING_TOL_REL * scale)
 
 
-@settings(max_examples=15)
-@given(scenarios(d=3, noise=False, max_normal=6, max_faulty=1, max_iterations=12))
+@settings(max_examples=examples(0.25))
+@given(scenarios(d=3, noise=False, max_normal=8, max_faulty=2, max_iterations=12))
 def test_safety_without_noise_3d(sc):
-    tr = dynamics.run(sc, seed=2, run_index=0)
-    pts = np.concatenate([tr.X.reshape(-1, 3), tr.S.reshape(-1, 3), tr.final])
-    assert hull_contains(sc.initial_states, pts, tol=1e-9).all()
+    tr = run_or_stop(sc, 2)
+    if tr is not None:
+        pts = np.concatenate([tr.X.reshape(-1, 3), tr.S.reshape(-1, 3), tr.final])
+        assert hull_contains(sc.initial_states, pts, tol=1e-9).all()
 
 
-def test_paper_3d_runs_and_depths():
+def test_run_and_run_batch_agree():
+    """The transcript's x(T) is the batch API's final value, bit for bit (paper-3d)."""
     sc = load_scenario("paper-3d").replace(iterations=40)
-    tr = dynamics.run(sc, seed=0, run_index=1, record_every=1)
-    # each normal robot hears one faulty robot: n_f = 1 < ceil(m/4) needs depth >= 2
-    assert np.all(tr.depth >= 2)
-    finals, n_approx, viol = dynamics.run_batch(load_scenario("paper-3d"), 0, [0, 1])
-    assert finals.shape == (2, 10, 3) and np.all(viol <= dynamics.ROUNDING_TOL_REL)
+    finals, _, _ = dynamics.run_batch(sc, 0, [0, 1])
+    assert finals.shape == (2, 10, 3)
+    for r in (0, 1):
+        assert np.array_equal(dynamics.run(sc, seed=0, run_index=r).final, finals[r])
 
 
-def test_paper_2d_transcript_shapes_and_depths():
+def test_thinned_transcript_is_the_full_one_subsampled():
     sc = load_scenario("paper-2d").replace(iterations=50)
     tr = dynamics.run(sc, seed=0, run_index=3, record_every=5)
+    full = dynamics.run(sc, seed=0, run_index=3, record_every=1)
     assert tr.X.shape == (10, 8, 2) and tr.F.shape == (10, 2, 8, 2)
     assert np.array_equal(tr.rounds, np.arange(0, 50, 5))
-    # y = x + eta exactly as recorded; noise only where the scenario says
-    assert np.array_equal(tr.Y, tr.X + tr.N)
-    assert np.all(tr.depth >= 3)  # sets of >= 7 points with 2 faulty: ceil(7/3) = 3 > 2
+    for name in ("X", "N", "Y", "S", "F", "depth", "violation"):
+        assert np.array_equal(getattr(tr, name), getattr(full, name)[::5], equal_nan=True)
+    assert np.array_equal(tr.final, full.final)
 
 
 def test_partial_noise_leaves_other_dims_clean():
@@ -119,14 +81,60 @@ def test_determinism_batch_sizes_and_workers():
     """Same (scenario, seed): bit-identical finals for batch sizes 1, 7, 1000 and 1 vs 2
     worker processes, and independent of the order of run indices."""
     sc = load_scenario("paper-2d").replace(iterations=40)
-    ref = simulate(sc, runs=1000, seed=11, chunk=1000)["finals"]
+    ref = simulate(sc, runs=1000, seed=11, chunk=1000, workers=1)["finals"]
     for chunk in (1, 7):
-        assert np.array_equal(simulate(sc, runs=1000, seed=11, chunk=chunk)["finals"], ref)
+        got = simulate(sc, runs=1000, seed=11, chunk=chunk, workers=1)["finals"]
+        assert np.array_equal(got, ref)
     par = simulate(sc, runs=1000, seed=11, chunk=125, workers=2)["finals"]
     assert np.array_equal(par, ref)
     rev, _, _ = dynamics.run_batch(sc, 11, [999, 5, 0])
     assert np.array_equal(rev, ref[[999, 5, 0]])
-    assert not np.array_equal(simulate(sc, runs=3, seed=12)["finals"], ref[:3])
+    assert not np.array_equal(simulate(sc, runs=3, seed=12, workers=1)["finals"], ref[:3])
+
+
+@pytest.mark.parametrize(
+    "name", ["paper-2d", "paper-2d-partial", "paper-3d", "paper-privacy", "explicit"]
+)
+def test_runs_are_prefix_stable_in_T(name):
+    """A run with T = 50 is the first 50 rounds of the run with T = 100, bit for bit: the
+    random inputs (graphs, noise z, fault randomness, step sizes) and the whole transcript,
+    x(t) included (x(50) of the short run is its final value). paper-2d/-3d draw their graphs
+    per run (random in-neighbourhoods), "explicit" repeats a drawn periodic sequence."""
+    if name == "explicit":
+        sc = load_scenario("paper-2d").replace(
+            graph={
+                "kind": "explicit",
+                "sequence": {
+                    "format": "ppadrc.graph_sequence/v1",
+                    "n": 10,
+                    "rounds": [
+                        # i hears i-1..i-4 (a ring inside: rooted) and faulty agent 8
+                        [[(i - q) % 8, i] for i in range(8) for q in (1, 2, 3, 4)]
+                        + [[8, i] for i in range(8)],
+                        # i hears every other normal agent and faulty agent 9
+                        [[j, i] for i in range(8) for j in range(8) if j != i]
+                        + [[9, i] for i in range(8)],
+                    ],
+                },
+            }
+        )
+    else:
+        sc = load_scenario(name)
+    short, long_ = sc.replace(iterations=50), sc.replace(iterations=100)
+    for run in (0, 7):
+        a = dynamics.build_run_inputs(short, 3, run)
+        b = dynamics.build_run_inputs(long_, 3, run)
+        assert np.array_equal(a.adj, b.adj[:50]) and np.array_equal(a.z, b.z[:50])
+        assert np.array_equal(a.gamma, b.gamma[:50])
+        if a.fault_u.shape[0] > 1:
+            assert np.array_equal(a.fault_u, b.fault_u[:50])
+        ta = dynamics.run(short, seed=3, run_index=run)
+        tb = dynamics.run(long_, seed=3, run_index=run)
+        for field in ("X", "N", "Y", "S", "F", "depth", "violation"):
+            assert np.array_equal(getattr(ta, field), getattr(tb, field)[:50], equal_nan=True)
+        assert np.array_equal(ta.final, tb.X[50])
+        fa, _, _ = dynamics.run_batch(short, 3, [run])
+        assert np.array_equal(fa[0], tb.X[50])
 
 
 @pytest.mark.parametrize(
@@ -167,17 +175,20 @@ def test_gamma_l_must_exceed_one_minus_upsilon():
     assert sc.replace(step_size=bad, allow_violations=True).gamma_l == 0.2
 
 
-def test_too_many_faulty_neighbours_for_the_algorithm():
-    """Complete graph, 5 normal + 2 faulty, with self: m = 7, g = ceil(7/3) = 3 > 2 is fine;
-    5 normal + 3 faulty: m = 8, g = 3, n_f = 3 violates the fault condition."""
-    sc = load_scenario("paper-privacy").replace(iterations=5)
-    ok = sc.replace(faulty={"count": 2, "strategy": sc.faulty["strategy"]})
+@pytest.mark.parametrize("include_self", [False, True])
+def test_too_many_faulty_neighbours_for_the_algorithm(include_self):
+    """Complete graph, 5 normal + n_f faulty: |N_i^in| = 4 + n_f, m = |N_i^in| + [self].
+    Paper reading: 3 n_f < 4 + n_f holds for n_f = 1, fails for n_f = 2. With self:
+    3 n_f < 5 + n_f holds for n_f = 2, fails for n_f = 3."""
+    sc = load_scenario("paper-privacy").replace(iterations=5, include_self=include_self)
+    n_ok = 2 if include_self else 1
+    ok = sc.replace(faulty={"count": n_ok, "strategy": sc.faulty["strategy"]})
     dynamics.run(ok)
-    bad = sc.replace(faulty={"count": 3, "strategy": sc.faulty["strategy"]})
-    with pytest.raises(HypothesisViolation, match="faulty in-neighbours"):
+    bad = sc.replace(faulty={"count": n_ok + 1, "strategy": sc.faulty["strategy"]})
+    with pytest.raises(HypothesisViolation, match="too many faulty in-neighbours"):
         dynamics.run(bad)
     with pytest.raises(HypothesisViolation):
-        simulate(bad, runs=2)
+        simulate(bad, runs=2, workers=1)
     tr = dynamics.run(bad.replace(allow_violations=True))  # counterexample searches may run
     assert tr.final.shape == (5, 2)
 

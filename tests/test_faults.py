@@ -51,3 +51,25 @@ def test_adaptive_outward_pushes_each_recipient_away(factor):
     )[0]
     ybar = Y.mean(axis=0)
     assert np.allclose(m, ybar + factor * (Y - ybar))
+
+
+def test_adaptive_target_documented_edge_cases():
+    """Collapsed states (spread 0): the push is factor * 1e-12 toward the target; a target at
+    ȳ: u = 0, the message is ȳ itself (faults docstring)."""
+    y = np.full((3, 2), 0.25)
+    strat = {"kind": "adaptive_target", "target": [1.25, 0.25], "factor": 4.0}
+    m = messages_for_round(strat, np.zeros((1, 1, 1, 1)), 0, y, 1)[0]
+    assert np.array_equal(m, np.tile([0.25 + 4.0 * 1e-12, 0.25], (3, 1)))
+    at = {"kind": "adaptive_target", "target": [0.25, 0.25], "factor": 4.0}
+    assert np.array_equal(messages_for_round(at, np.zeros((1, 1, 1, 1)), 0, y, 1)[0], y)
+
+
+def test_mean_is_summed_in_index_order():
+    """ȳ = (Σ_j y_j)/n̄ summed in ascending j (not numpy's pairwise sum): observable on
+    values where the order matters."""
+    y = np.array([[1e16, 0.0], [1.0, 0.0], [-1e16, 0.0], [1.0, 0.0]])
+    m = messages_for_round({"kind": "adaptive_outward", "factor": 1.0}, np.zeros((1,) * 4), 0, y, 1)
+    # fl(1e16 + 1) = 1e16 (the 1 is lost), so the ascending sum is (0 + 1) / 4 = 0.25
+    ybar = (((1e16 + 1.0) + -1e16) + 1.0) / 4
+    assert ybar == 0.25
+    assert np.array_equal(m[0, :, 0], ybar + 1.0 * (y[:, 0] - ybar))

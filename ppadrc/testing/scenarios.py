@@ -1,38 +1,157 @@
 """Hypothesis strategies for scenarios and Byzantine strategies (public through
-:mod:`ppadrc.testing.strategies`)."""
+:mod:`ppadrc.testing.strategies`).
+
+Everything is drawn from Hypothesis primitives (integers, floats, lists, booleans), never from a
+drawn seed fed to numpy, so a failing case shrinks to a small readable scenario: few agents,
+states 0.0 or small integers, few rounds, the simplest graph and fault strategy.
+
+Generated scenarios satisfy the paper's hypotheses as ``ppadrc`` checks them:
+
+* fault condition (Lemma 1, eq. ``eq:neighbor``) at every round t and normal agent i:
+  (d+1)·n_f(t) < m, with m = |N_i^in(t)| (normal and faulty in-neighbours, not i) in the
+  paper's reading (``include_self`` false) and m = |N_i^in(t)| + 1 with ``include_self``;
+  for the exact centerpoints in d = 2, 3 this is n_f < g(m, d) = ceil(m/(d+1));
+* repeated reachability with a bounded window: every Ḡ(t) is rooted (complete graphs, random
+  graphs rooted at every round, explicit graphs with a spanning tree per round), or an
+  explicit sequence of period P spreads one spanning tree over its P rounds (``max_window``
+  = P);
+* the step-size and noise constraints (0 < γ_l <= γ_m < 1, 0 < υ < 1, γ_l > 1 - υ when λ > 0);
+* in d >= 3, every received set has m >= d + 3 points: a set of d + 2 points in general
+  position has a single-point depth region (its Radon point) that floating point cannot
+  represent, and the kernel then stops with DegenerateInputError (finding F5).
+"""
 
 from __future__ import annotations
 
-from hypothesis import assume
 from hypothesis import strategies as st
+from hypothesis.errors import InvalidArgument
 
-from .points import _rng
+GRAPH_KINDS = ("complete", "random_in_neighbourhoods", "explicit")
+
+
+#: smallest non-zero |coordinate| drawn unless ``extreme_values`` (2**-20, about 1e-6)
+TINY = 2.0**-20
+
+
+def _coords(draw, d: int, bound: float) -> list[float]:
+    return draw(st.lists(_float(bound), min_size=d, max_size=d))
+
+
+def _float(bound: float, extreme: bool = False):
+    """Floats in [-bound, bound]: 0.0 or |x| >= TINY; with ``extreme`` any normal double
+    (mixed magnitudes such as 4.0 next to 1e-307 in one set). Shrinks toward 0.0."""
+    if extreme:
+        return st.floats(-bound, bound, allow_nan=False, allow_subnormal=False)
+    mag = st.floats(TINY, bound)
+    return st.one_of(st.just(0.0), mag, mag.map(lambda v: -v))
+
 
 # ----------------------------------------------------------------------------------------------
-# scenarios
+# Byzantine strategies
 # ----------------------------------------------------------------------------------------------
 
 
 @st.composite
-def fault_strategies(draw, d: int = 2):
-    """A faulty-agent strategy dict (plain data), adversarial placements included."""
+def fault_strategies(draw, d: int = 2, kinds: tuple[str, ...] | None = None):
+    """A faulty-agent strategy dict (plain data, ``faulty.strategy``), kind from ``kinds``
+    (default: every kind of ``ppadrc.scenario.FAULT_KINDS``); points from st.floats, so far
+    placements (up to 1e3) and placements inside the states both occur."""
     from ..scenario import FAULT_KINDS
 
-    kind = draw(st.sampled_from(FAULT_KINDS))
-    rng = _rng(draw)
-    far = float(draw(st.sampled_from([0.5, 3.0, 100.0])))
+    kind = draw(st.sampled_from(kinds if kinds is not None else FAULT_KINDS))
+    bound = draw(st.sampled_from([1.0, 10.0, 1e3]))
     if kind == "fixed":
-        return {"kind": kind, "point": (rng.normal(size=d) * far).tolist()}
+        return {"kind": kind, "point": _coords(draw, d, bound)}
     if kind == "uniform_box":
-        lo = rng.normal(size=d) * far
-        return {"kind": kind, "low": lo.tolist(), "high": (lo + rng.uniform(0, 1, d)).tolist()}
+        lo = _coords(draw, d, bound)
+        width = draw(st.lists(st.floats(0.0, 5.0), min_size=d, max_size=d))
+        return {"kind": kind, "low": lo, "high": [a + w for a, w in zip(lo, width)]}
     if kind == "equivocate":
-        return {"kind": kind, "points": (rng.normal(size=(3, d)) * far).tolist()}
+        k = draw(st.integers(1, 4))
+        return {"kind": kind, "points": [_coords(draw, d, bound) for _ in range(k)]}
     if kind == "adaptive_target":
-        return {"kind": kind, "target": (rng.normal(size=d) * far).tolist(), "factor": 3.0}
+        factor = draw(st.floats(0.5, 10.0))
+        return {"kind": kind, "target": _coords(draw, d, bound), "factor": factor}
     if kind == "adaptive_outward":
-        return {"kind": kind, "factor": float(draw(st.sampled_from([2.0, 10.0])))}
-    return {"kind": "silent"}
+        return {"kind": kind, "factor": draw(st.floats(0.5, 10.0))}
+    if kind == "silent":
+        return {"kind": "silent"}
+    raise InvalidArgument(f"unknown fault strategy kind {kind!r}")
+
+
+# ----------------------------------------------------------------------------------------------
+# graphs
+# ----------------------------------------------------------------------------------------------
+
+
+def _min_normal_in(d: int, n_f: int, speaks: int, include_self: bool, m_min: int) -> int:
+    """Fewest normal in-neighbours that satisfy (d+1)·n_f < |N_in| + [self] with
+    |N_in| = normal + n_f (i.e. normal >= d·n_f + 1 - [self]) and give a received set of
+    >= m_min points (normal + [self] + the ``speaks`` faulty ones that send)."""
+    s = int(include_self)
+    return max(d * n_f + 1 - s, m_min - s - speaks, 0)
+
+
+def _need(d: int, n_f: int, silent: bool, include_self: bool, m_min: int) -> int:
+    return _min_normal_in(d, n_f, 0 if silent else n_f, include_self, m_min)
+
+
+@st.composite
+def _explicit_graph(draw, nb: int, nf: int, d: int, include_self: bool, silent: bool, m_min):
+    """An explicit sequence of period P (repeated by the scenario) as
+    ``{"kind": "explicit", "sequence": <ppadrc.graph_sequence/v1>, "max_window": P}``.
+
+    Per round: a spanning tree of Ḡ drawn as parent indices (rooted at perm[0]); with
+    ``split`` the tree's edges are spread over the P rounds instead (only the union of a period
+    is rooted); extra normal edges and faulty links from drawn edge lists. Then, per agent,
+    faulty links are dropped while they cannot be balanced, and normal in-neighbours are added
+    in ascending index until the fault condition and the m >= m_min size hold."""
+    period = draw(st.integers(1, 3))
+    split = period > 1 and draw(st.booleans())
+    perm = draw(st.permutations(range(nb)))
+    rounds = []
+    trees = [
+        [(perm[draw(st.integers(0, q - 1))], perm[q]) for q in range(1, nb)]
+        for _ in range(1 if split else period)
+    ]
+    owner = [draw(st.integers(0, period - 1)) for _ in range(nb - 1)] if split else None
+    for r in range(period):
+        if split:
+            normal = {(j, i) for e, (j, i) in enumerate(trees[0]) if owner[e] == r}
+        else:
+            normal = set(trees[r])
+        pair = st.tuples(st.integers(0, nb - 1), st.integers(0, nb - 1))
+        normal |= {(j, i) for j, i in draw(st.lists(pair, max_size=2 * nb)) if j != i}
+        links = set()
+        if nf:
+            fpair = st.tuples(st.integers(0, nf - 1), st.integers(0, nb - 1))
+            links = set(draw(st.lists(fpair, max_size=nf * nb)))
+        edges = []
+        for i in range(nb):
+            ins = {j for j, ii in normal if ii == i}
+            fl = sorted(f for f, ii in links if ii == i)
+            while fl and _need(d, len(fl), silent, include_self, m_min) > nb - 1:
+                fl.pop()
+            for j in range(nb):
+                if len(ins) >= _need(d, len(fl), silent, include_self, m_min):
+                    break
+                if j != i:
+                    ins.add(j)
+            edges += [[j, i] for j in sorted(ins)] + [[nb + f, i] for f in fl]
+        rounds.append(sorted(edges, key=lambda e: (e[1], e[0])))
+    seq = {
+        "format": "ppadrc.graph_sequence/v1",
+        "n": nb + nf,
+        "T": period,
+        "edge": "sender,receiver",
+        "rounds": rounds,
+    }
+    return {"kind": "explicit", "sequence": seq, "max_window": period}
+
+
+# ----------------------------------------------------------------------------------------------
+# scenarios
+# ----------------------------------------------------------------------------------------------
 
 
 @st.composite
@@ -43,79 +162,106 @@ def scenarios(
     max_normal: int = 8,
     max_faulty: int = 3,
     max_iterations: int = 40,
+    *,
+    include_self: bool | None = None,
+    graph_kinds: tuple[str, ...] = GRAPH_KINDS,
+    fault_kinds: tuple[str, ...] | None = None,
+    partial_noise: bool | None = None,
+    extreme_values: bool = False,
+    states: str | None = None,
 ):
-    """A valid PP-ADRC scenario (``Scenario``) within the paper's hypotheses.
+    """A valid PP-ADRC scenario (``Scenario``) within the paper's hypotheses (module docstring).
 
-    The graph is ``random_in_neighbourhoods`` (admissible sizes exist by construction) or the
-    complete graph with few enough faulty agents; initial states are gaussian or grid points
-    (duplicates, collinear subsets)."""
+    d: dimension (the dynamics runs d = 2, 3). noise: λ > 0 (True), λ = 0 (False) or either
+    (None). include_self: the reading (None: either). graph_kinds: from ``complete``,
+    ``random_in_neighbourhoods``, ``explicit``. fault_kinds: restrict the fault strategy.
+    partial_noise: noise on a strict subset of the dimensions (True), on all (False), either
+    (None). Initial states: small integers (duplicates, collinear subsets) or floats, 0.0 or
+    of magnitude >= TINY unless ``extreme_values`` (then any normal double: mixed magnitudes);
+    ``states`` = "grid" or "floats" picks one of the two (None: either)."""
     from ..scenario import Scenario
 
-    nb = draw(st.integers(3, max_normal))
-    rng = _rng(draw)
-    if draw(st.booleans()):
-        x0 = rng.normal(size=(nb, d))
-    else:
-        x0 = rng.integers(-2, 3, size=(nb, d)).astype(float)
-    graph_kind = draw(st.sampled_from(["random_in_neighbourhoods", "complete"]))
-
-    def g(m: int) -> int:  # guarantee of the kernel's algorithm: ceil(m / (d + 1))
-        return -(-m // (d + 1))
-
-    # in d >= 3 a set of m = d + 2 points has a single-point depth region (the Radon point),
-    # which floating point cannot represent: the kernel then stops with DegenerateInputError,
-    # so generated sets have m >= d + 3 there (in 2-D the kernel handles m = 4 at rounding level)
+    self_ = draw(st.booleans()) if include_self is None else bool(include_self)
     m_min = d + 3 if d >= 3 else 1
-    strategy = draw(fault_strategies(d))
-    silent = strategy["kind"] == "silent"  # silent faulty agents do not add to the received set
-    if graph_kind == "complete":
-        # m = n̄ + n_f with self; need n_f < g(m)
-        ok = [
-            k
-            for k in range(0, max_faulty + 1)
-            if k < g(nb + k) and nb + (0 if silent else k) >= m_min
-        ]
-        assume(ok)
-        nf = draw(st.sampled_from(ok))
-        graph = {"kind": "complete"}
+    nb_lo = max(2, m_min + 1 - int(self_))
+    if max_normal < nb_lo:
+        raise InvalidArgument(
+            f"d = {d} with include_self={self_} needs max_normal >= {nb_lo} (received sets of "
+            f">= {m_min} points)"
+        )
+    nb = draw(st.integers(nb_lo, max_normal))
+    if states not in (None, "grid", "floats"):
+        raise InvalidArgument(f"states must be None, 'grid' or 'floats'; got {states!r}")
+    if states == "grid" or (states is None and draw(st.booleans())):
+        elem = st.integers(-3, 3).map(float)
     else:
-        nf = draw(st.integers(0, max_faulty))
-        # smallest normal in-degree k with nf < g(k + nf + 1), capped at n̄ - 1
-        k_min = next((k for k in range(nb) if nf < g(k + nf + 1) and k + nf + 1 >= m_min), None)
-        if k_min is None:
-            nf = 0
-            k_min = next((k for k in range(nb) if k + 1 >= m_min), None)
-            assume(k_min is not None)
+        elem = _float(10.0, extreme_values)
+    x0 = draw(st.lists(st.lists(elem, min_size=d, max_size=d), min_size=nb, max_size=nb))
+
+    strategy = draw(fault_strategies(d, kinds=fault_kinds))
+    silent = strategy["kind"] == "silent"
+    nf = draw(st.integers(0, max_faulty))
+    kind = draw(st.sampled_from(graph_kinds))
+    if kind == "complete":
+        # every normal agent hears the nb - 1 others and all nf faulty agents
+        while nf and _min_normal_in(d, nf, 0 if silent else nf, self_, m_min) > nb - 1:
+            nf -= 1
+        graph = {"kind": "complete"}
+    elif kind == "random_in_neighbourhoods":
+        links = draw(st.sampled_from(["all", "one_random", "int"]))
+        k_f = {"all": nf, "one_random": min(1, nf)}.get(links)
+        if k_f is None:
+            k_f = draw(st.integers(0, nf))
+        while k_f and _min_normal_in(d, k_f, 0 if silent else k_f, self_, m_min) > nb - 1:
+            k_f -= 1
+            nf = k_f if links == "all" else nf
+        lo = max(1, _min_normal_in(d, k_f, 0 if silent else k_f, self_, m_min))
         graph = {
             "kind": "random_in_neighbourhoods",
-            "min_normal_in": max(1, k_min),
-            "faulty_links": "all",
+            "min_normal_in": lo,
+            "faulty_links": links if links != "int" else k_f,
             "require_rooted_each_round": True,
         }
-    with_noise = draw(st.booleans()) if noise is None else noise
-    ups = draw(st.sampled_from([0.6, 0.75, 0.9]))
-    lam = float(draw(st.sampled_from([0.5, 2.0]))) if with_noise else 0.0
-    gl = draw(st.sampled_from([0.5, 0.8]))
-    if with_noise and gl <= 1 - ups:
-        gl = 0.8
-    step = (
-        {"kind": "constant", "value": gl, "gamma_l": gl, "gamma_m": gl}
-        if draw(st.booleans())
-        else {"kind": "uniform", "gamma_l": gl, "gamma_m": 0.95}
-    )
+        if links == "one_random" and k_f == 0:
+            graph["faulty_links"] = 0
+        if draw(st.booleans()):
+            graph["max_normal_in"] = draw(st.integers(lo, nb - 1))
+    elif kind == "explicit":
+        graph = draw(_explicit_graph(nb, nf, d, self_, silent, m_min))
+    else:
+        raise InvalidArgument(f"unknown graph kind {kind!r}; use {GRAPH_KINDS}")
+
+    with_noise = draw(st.booleans()) if noise is None else bool(noise)
+    if with_noise:
+        lam = draw(st.floats(0.01, 3.0))
+        ups = draw(st.floats(0.5, 0.95))
+        gl = draw(st.floats(1.0 - ups, 0.95, exclude_min=True))
+    else:
+        lam = 0.0
+        ups = draw(st.floats(0.5, 0.95))
+        gl = draw(st.floats(0.05, 0.95))
+    gm = draw(st.floats(gl, 0.95))
+    if draw(st.booleans()):
+        step = {"kind": "constant", "value": draw(st.floats(gl, gm)), "gamma_l": gl, "gamma_m": gm}
+    else:
+        step = {"kind": "uniform", "gamma_l": gl, "gamma_m": gm}
+    partial = draw(st.booleans()) if partial_noise is None else bool(partial_noise)
+    dims = None
+    if partial:
+        dims = sorted(draw(st.sets(st.integers(0, d - 1), min_size=1, max_size=d - 1)))
     return Scenario.from_json(
         {
             "schema": "ppadrc.scenario/v1",
             "name": "generated",
             "dimension": d,
-            "initial_states": x0.tolist(),
+            "initial_states": x0,
             "faulty": {"count": nf, "strategy": strategy},
             "graph": graph,
-            "noise": {"scale": lam, "decay": ups, "dims": None},
+            "noise": {"scale": lam, "decay": ups, "dims": dims},
             "step_size": step,
             "iterations": draw(st.integers(1, max_iterations)),
             "runs": 10,
             "centerpoint": "exact2d" if d == 2 else "exact",
-            "include_self": True,
+            "include_self": self_,
         }
     )

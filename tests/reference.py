@@ -1,0 +1,437 @@
+"""An independent reference of Algorithm 1 (PP-ADRC), for tests.
+
+Written from the paper (Algorithm 1, eqs. ``add_noise`` and ``update``) and the documented
+contracts of ppadrc (``ppadrc.dynamics`` and ``ppadrc.faults`` docstrings), in plain Python on
+exact rationals where it decides anything. It shares with the kernel only the pre-drawn random
+inputs (``RunInputs``: adj, z, fault_u, gamma) and, for s_i(t), the kernel's own output, which
+it does not recompute but *checks*:
+
+* σ(t) = λυ^t: the correctly rounded double of the exact rational (own computation);
+* η_i(t) = σ(t)·z[t, i] on the noisy dimensions, y_i(t) = x_i(t) + η_i(t) (eq. add_noise);
+* faulty messages: own implementation of every strategy from the ``ppadrc.faults`` docstring;
+* received set R_i(t) in the documented order: y_j(t) for the normal senders j ∈ N̄_i^in(t)
+  (with i itself if ``include_self``) in ascending j, then the messages of the faulty
+  in-neighbours in ascending f (silent ones send nothing);
+* s_i(t) (from the transcript): its exact Tukey depth w.r.t. R_i(t) (rational oracle: the shared
+  2-D oracle of ``tests/oracles.py``, the 3-D one below) must equal the depth the kernel
+  recorded and reach k = ceil(m/(d+1)); otherwise the kernel must have flagged it as a
+  rounding-level centerpoint, and an independent rigorous bound must put s within
+  ROUNDING_TOL_REL·scale of the depth region D_k (see :func:`distance_bound_to_depth_region`);
+  the flagged ones are counted and must equal the kernel's count;
+* x_i(t+1) = γ_i(t) s_i(t) + (1 - γ_i(t)) x_i(t) (eq. update).
+
+X, N, Y, F of the transcript and x(T) must agree bit for bit with the reference's own
+trajectory (which uses the kernel's s_i(t) only).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from fractions import Fraction
+from itertools import combinations
+
+import numpy as np
+from oracles import depth_2d_oracle
+
+from ppadrc import dynamics
+
+
+class ReferenceMismatch(AssertionError):
+    """The kernel's transcript disagrees with the reference (message names t, i and what)."""
+
+
+# ----------------------------------------------------------------------------------------------
+# noise and faulty messages
+# ----------------------------------------------------------------------------------------------
+
+
+def sigma(lam: float, ups: float, t: int) -> float:
+    """σ(t) = λ υ^t, correctly rounded from the exact rational value."""
+    return float(Fraction(lam) * Fraction(ups) ** t)
+
+
+def _mean(y: list[list[float]]) -> list[float]:
+    d = len(y[0])
+    out = []
+    for k in range(d):
+        acc = 0.0
+        for row in y:
+            acc += row[k]
+        out.append(acc / len(y))
+    return out
+
+
+def _norm(v: list[float]) -> float:
+    acc = 0.0
+    for c in v:
+        acc += c * c
+    return math.sqrt(acc)
+
+
+def faulty_message(strategy: dict, U: np.ndarray, t: int, f: int, r: int, y: np.ndarray):
+    """Faulty agent f's message to normal agent r at round t (list of d floats), or None when
+    it sends nothing; from the rules in the ``ppadrc.faults`` docstring."""
+    kind = strategy["kind"]
+    yl = [[float(c) for c in row] for row in y]
+    d = len(yl[0])
+    if kind == "silent":
+        return None
+    if kind == "fixed":
+        return [float(c) for c in strategy["point"]]
+    if kind == "uniform_box":
+        lo, hi = strategy["low"], strategy["high"]
+        return [
+            float(lo[k]) + (float(hi[k]) - float(lo[k])) * float(U[t, f, r, k]) for k in range(d)
+        ]
+    if kind == "equivocate":
+        pts = strategy["points"]
+        return [float(c) for c in pts[(r + t) % len(pts)]]
+    factor = float(strategy.get("factor", 2.0))
+    ybar = _mean(yl)
+    if kind == "adaptive_outward":
+        return [ybar[k] + factor * (yl[r][k] - ybar[k]) for k in range(d)]
+    if kind == "adaptive_target":
+        spread = 0.0
+        for row in yl:
+            spread = max(spread, _norm([row[k] - ybar[k] for k in range(d)]))
+        target = [float(c) for c in strategy["target"]]
+        nrm = _norm([target[k] - ybar[k] for k in range(d)])
+        u = [(target[k] - ybar[k]) / nrm if nrm > 0 else 0.0 for k in range(d)]
+        return [ybar[k] + (factor * max(spread, 1e-12)) * u[k] for k in range(d)]
+    raise ValueError(f"unknown fault strategy {kind!r}")
+
+
+def received_set(sc, adj_t: np.ndarray, y: np.ndarray, msgs: dict, i: int) -> list[list[float]]:
+    """R_i(t) in the documented order (see the module docstring)."""
+    nb = sc.n_normal
+    rows = [list(y[j]) for j in range(nb) if adj_t[i, j] or (sc.include_self and j == i)]
+    for f in range(sc.n_faulty):
+        if adj_t[i, nb + f] and msgs.get((f, i)) is not None:
+            rows.append(list(msgs[(f, i)]))
+    return rows
+
+
+# ----------------------------------------------------------------------------------------------
+# exact depth (rational) and the distance to the depth region
+# ----------------------------------------------------------------------------------------------
+
+
+def _fr(v) -> list[Fraction]:
+    return [c if isinstance(c, Fraction) else Fraction(float(c)) for c in v]
+
+
+def _open_min_2d(vs) -> int:
+    """min over generic directions u of #{v : u·v > 0}, for non-zero 2-D exact vectors."""
+    if not vs:
+        return 0
+    best = len(vs)
+    for a in vs:
+        for sgn in (1, -1):
+            u = (-a[1] * sgn, a[0] * sgn)
+            pos = same = opp = 0
+            for w in vs:
+                s = u[0] * w[0] + u[1] * w[1]
+                if s > 0:
+                    pos += 1
+                elif s == 0:
+                    if w[0] * a[0] + w[1] * a[1] > 0:
+                        same += 1
+                    else:
+                        opp += 1
+            best = min(best, pos + same, pos + opp)
+    return best
+
+
+def _cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _dot(a, b):
+    return sum(x * y for x, y in zip(a, b))
+
+
+def _integer_rows(points, z):
+    """The vectors p - z (exact) scaled by one positive common denominator to Python ints
+    (signs of dot and cross products are unchanged), the zero ones counted separately."""
+    zf = _fr(z)
+    rows = [[a - b for a, b in zip(_fr(p), zf)] for p in points]
+    den = 1
+    for r in rows:
+        for c in r:
+            den = math.lcm(den, c.denominator)
+    V, neq = [], 0
+    for r in rows:
+        v = tuple(int(c * den) for c in r)
+        if any(v):
+            V.append(v)
+        else:
+            neq += 1
+    return V, neq
+
+
+def depth_3d_exact(points, z, at_least: int | None = None) -> int:
+    """Exact Tukey depth of z w.r.t. points in R^3, any position (duplicates, coplanar,
+    collinear), in exact (rational, scaled to integer) arithmetic.
+
+    depth = n_eq + min over directions u of #{v_p : u·v_p >= 0}, v_p = p - z ≠ 0. The closed
+    count is lower semicontinuous, so the minimum is attained on an open cell of the
+    arrangement of great circles u·v_p = 0; every open cell has a vertex ±(v_p × v_q) (when
+    the v_p span >= 2 dimensions), and the cells around a vertex w count #{w·v > 0} plus
+    #{δ·v > 0} over the v ⊥ w for a generic tangent direction δ (a 2-D problem, solved by
+    projecting to two coordinates, which is injective on the plane ⊥ w).
+
+    ``at_least``: stop as soon as the depth is known to be below it (the value returned is
+    then some count < at_least, not necessarily the depth)."""
+    V, neq = _integer_rows(points, z)
+    if not V:
+        return neq
+    stop = None if at_least is None else at_least - neq
+    best = len(V)
+    rank2 = False
+    for a, b in combinations(range(len(V)), 2):
+        c = _cross(V[a], V[b])
+        if not any(c):
+            continue
+        rank2 = True
+        for w in (c, tuple(-x for x in c)):
+            pos = 0
+            plane = []
+            for v in V:
+                s = w[0] * v[0] + w[1] * v[1] + w[2] * v[2]
+                if s > 0:
+                    pos += 1
+                elif s == 0:
+                    plane.append(v)
+            if pos >= best:
+                continue
+            drop = next(k for k in range(3) if w[k] != 0)
+            keep = [k for k in range(3) if k != drop]
+            best = min(best, pos + _open_min_2d([(v[keep[0]], v[keep[1]]) for v in plane]))
+            if stop is not None and best < stop:
+                return neq + best
+    if not rank2:  # all v_p parallel: two open hemispheres
+        a = V[0]
+        same = sum(1 for v in V if _dot(v, a) > 0)
+        best = min(same, len(V) - same)
+    return neq + best
+
+
+def exact_depth(points, z, at_least: int | None = None) -> int:
+    """Exact Tukey depth (d = 2: the shared oracle of tests/oracles.py; d = 3: above)."""
+    d = len(z)
+    if d == 2:
+        return depth_2d_oracle(points, _fr(z))
+    if d == 3:
+        return depth_3d_exact(points, z, at_least)
+    raise ValueError(f"d = {d} not supported")
+
+
+def _sqdist(a, b) -> Fraction:
+    return sum((x - y) ** 2 for x, y in zip(a, b))
+
+
+def _solve(A, b):
+    """Exact solution of the square system A x = b (Gaussian elimination), or None."""
+    n = len(A)
+    M = [list(A[r]) + [b[r]] for r in range(n)]
+    for c in range(n):
+        piv = next((r for r in range(c, n) if M[r][c] != 0), None)
+        if piv is None:
+            return None
+        M[c], M[piv] = M[piv], M[c]
+        for r in range(n):
+            if r != c and M[r][c] != 0:
+                f = M[r][c] / M[c][c]
+                M[r] = [a - f * bb for a, bb in zip(M[r], M[c])]
+    return [M[r][n] / M[r][r] for r in range(n)]
+
+
+def _nearest_on_flat(s, normals, offsets):
+    """The point of {x : n_j·x = b_j for all j} nearest to s (x = s - Σ λ_j n_j), or None if
+    the normals are dependent."""
+    G = [[_dot(a, b) for b in normals] for a in normals]
+    rhs = [_dot(n, s) - b for n, b in zip(normals, offsets)]
+    lam = _solve(G, rhs)
+    if lam is None:
+        return None
+    return tuple(sc - sum(lj * n[k] for lj, n in zip(lam, normals)) for k, sc in enumerate(s))
+
+
+def _flats_near(P, s, lim2):
+    """Hyperplanes spanned by data points (lines through 2 points in 2-D, planes through 3 in
+    3-D) within distance sqrt(lim2) of s, as (normal, offset); in 3-D also the lines through
+    2 data points within that distance, each as two planes (normal, offset) pairs."""
+    d = len(s)
+    hyper, lines = set(), []
+    for S in combinations(range(len(P)), d):
+        a = P[S[0]]
+        vs = [tuple(x - y for x, y in zip(P[j], a)) for j in S[1:]]
+        n = (-vs[0][1], vs[0][0]) if d == 2 else _cross(vs[0], vs[1])
+        if not any(n):
+            continue
+        b = _dot(n, a)
+        if (_dot(n, s) - b) ** 2 <= lim2 * _dot(n, n):
+            k = next(c for c in n if c != 0)
+            hyper.add((tuple(c / k for c in n), b / k))
+    if d == 3:
+        for i, j in combinations(range(len(P)), 2):
+            v = tuple(x - y for x, y in zip(P[j], P[i]))
+            if not any(v):
+                continue
+            # two independent normals of the line: v × e_c for the two axes c with largest |v|
+            ns = [_cross(v, e) for e in ((1, 0, 0), (0, 1, 0), (0, 0, 1))]
+            ns = [n for n in ns if any(n)][:2]
+            q = _nearest_on_flat(s, ns, [_dot(n, P[i]) for n in ns])
+            if q is not None and _sqdist(s, q) <= lim2:
+                lines.append([(n, _dot(n, P[i])) for n in ns])
+    return sorted(hyper), lines
+
+
+def distance_bound_to_depth_region(points, s, k: int, limit: Fraction) -> tuple[bool, str]:
+    """Whether dist(s, D_k) <= limit, decided in rational arithmetic, and how.
+
+    1. Any d: D_k ≠ ∅ for k <= ceil(m/(d+1)) (centerpoint theorem) and D_k ⊂ conv(S) for every
+       S of m - k + 1 points (a point outside conv(S) is separated from S by a closed
+       halfspace holding <= k - 1 points). With S the m - k + 1 points nearest s,
+       dist(s, D_k) <= max_{p ∈ S} |s - p|: proven if that is <= limit.
+    2. Otherwise, exactly (d = 2, 3): let q be the point of D_k nearest to s and F the face of
+       D_k with q in its relative interior; q is the point of aff(F) nearest to s. aff(F) is
+       cut out by flats spanned by data points (D_k is an intersection of halfspaces bounded by
+       such flats), each passing through q, hence within |s - q| of s. So q is among the
+       candidates built from the flats within ``limit`` of s (in 3-D, data planes and the
+       lines through two data points, each line as two planes through it): the nearest points
+       on every intersection of 1..d of their equations, and the data points. Every candidate of
+       exact depth >= k lies in D_k, so the nearest such candidate is at distance
+       dist(s, D_k) exactly; if none is within ``limit``, dist(s, D_k) > limit.
+    """
+    P = [tuple(_fr(p)) for p in points]
+    sf = tuple(_fr(s))
+    d = len(sf)
+    m = len(P)
+    lim2 = limit * limit
+    near = sorted(_sqdist(sf, p) for p in P)[: m - k + 1]
+    if near[-1] <= lim2:
+        return True, "nearest-subset bound"
+    hyper, lines = _flats_near(P, sf, lim2)
+    eqs = list(dict.fromkeys(hyper + [e for line in lines for e in line]))
+    cands = {p for p in P if _sqdist(sf, p) <= lim2}
+    for r in range(1, d + 1):
+        for sub in combinations(eqs, r):
+            q = _nearest_on_flat(sf, [e[0] for e in sub], [e[1] for e in sub])
+            if q is not None and _sqdist(sf, q) <= lim2:
+                cands.add(q)
+    best = None
+    for q in sorted(cands, key=lambda c: _sqdist(sf, c)):
+        if exact_depth(points, list(q), at_least=k) >= k:
+            best = _sqdist(sf, q)
+            break
+    if best is None:
+        return False, f"exact: no point of D_k within {float(limit)} ({len(cands)} candidates)"
+    return True, f"exact distance {math.sqrt(best)} <= {float(limit)}"
+
+
+# ----------------------------------------------------------------------------------------------
+# the run
+# ----------------------------------------------------------------------------------------------
+
+
+@dataclass
+class ReferenceReport:
+    """What the reference checked in one run."""
+
+    sets: int = 0  # (t, i) pairs with a non-empty received set
+    exact: int = 0  # s_i(t) of exact depth >= ceil(m/(d+1))
+    rounding_level: int = 0  # flagged and proven within the tolerance of D_k
+    empty: int = 0  # nobody heard: x_i kept (outside the hypotheses only)
+    how: dict = field(default_factory=dict)  # proof used for the rounding-level ones
+
+
+def _fail(t, i, what, a, b):
+    raise ReferenceMismatch(f"t={t}, agent {i}: {what}: kernel {a!r} != reference {b!r}")
+
+
+def check_run(sc, seed: int, run: int, *, consistency: bool = True) -> ReferenceReport:
+    """Run the kernel (full transcript) and the reference on the same random inputs; raise
+    :class:`ReferenceMismatch` at the first disagreement. ``consistency``: also recompute the
+    kernel's per-set centerpoint on the reference's R_i(t) and require the recorded s_i(t)
+    bit for bit (ties s_i(t) to the set and its order; not part of the reference itself)."""
+    tr = dynamics.run(sc, seed=seed, run_index=run, record_every=1)
+    inp = dynamics.build_run_inputs(sc, seed, run)
+    assert np.array_equal(tr.adj, inp.adj)
+    strat = sc.faulty.get("strategy", {"kind": "silent"})
+    nb, nf, d, T = sc.n_normal, sc.n_faulty, sc.dimension, sc.iterations
+    lam, ups = sc.noise_scale, sc.noise_decay
+    x = [[float(c) for c in row] for row in sc.initial_states]
+    rep = ReferenceReport()
+    tol = dynamics.ROUNDING_TOL_REL
+    for t in range(T):
+        if not np.array_equal(tr.X[t], np.array(x)):
+            _fail(t, -1, "x(t)", tr.X[t].tolist(), x)
+        sig = sigma(lam, ups, t)
+        eta = [[0.0] * d for _ in range(nb)]
+        for i in range(nb):
+            for kk, k in enumerate(sc.noisy_dims):
+                eta[i][k] = sig * float(inp.z[t, i, kk])
+        y = np.array([[x[i][k] + eta[i][k] for k in range(d)] for i in range(nb)])
+        if not np.array_equal(tr.N[t], np.array(eta)):
+            _fail(t, -1, "η(t)", tr.N[t].tolist(), eta)
+        if not np.array_equal(tr.Y[t], y):
+            _fail(t, -1, "y(t)", tr.Y[t].tolist(), y.tolist())
+        msgs = {}
+        for f in range(nf):
+            for r in range(nb):
+                if inp.adj[t, r, nb + f]:
+                    msgs[(f, r)] = faulty_message(strat, inp.fault_u, t, f, r, y)
+                want = msgs.get((f, r))
+                want = [math.nan] * d if want is None else want
+                if not np.array_equal(tr.F[t, f, r], np.array(want), equal_nan=True):
+                    _fail(t, r, f"message of faulty agent {f}", tr.F[t, f, r].tolist(), want)
+        xn = []
+        for i in range(nb):
+            rows = received_set(sc, inp.adj[t], y, msgs, i)
+            s = tr.S[t, i]
+            if not rows:
+                rep.empty += 1
+                if not np.array_equal(s, np.array(x[i])):
+                    _fail(t, i, "s_i with an empty received set", s.tolist(), x[i])
+            else:
+                rep.sets += 1
+                m = len(rows)
+                k = -(-m // (d + 1))
+                dep = exact_depth(rows, s)
+                if dep != tr.depth[t, i]:
+                    _fail(t, i, "recorded exact depth of s_i", int(tr.depth[t, i]), dep)
+                if consistency:
+                    s_k, _, k_k, _, _ = dynamics.centerpoint_of_received_set(np.array(rows))
+                    if not np.array_equal(s_k, s) or k_k != k:
+                        _fail(t, i, "s_i on the re-assembled set", s_k.tolist(), s.tolist())
+                if dep >= k:
+                    rep.exact += 1
+                    if not np.isnan(tr.violation[t, i]):
+                        _fail(
+                            t,
+                            i,
+                            "violation flag of an exact centerpoint",
+                            tr.violation[t, i],
+                            "NaN",
+                        )
+                else:
+                    if np.isnan(tr.violation[t, i]):
+                        _fail(t, i, f"depth {dep} < k = {k} but not flagged", "NaN", "flag")
+                    scale = max(abs(c) for row in rows for c in row)
+                    limit = Fraction(tol) * Fraction(scale)
+                    ok, how = distance_bound_to_depth_region(rows, s, k, limit)
+                    if not ok:
+                        _fail(t, i, f"rounding-level s_i beyond the bound ({how})", s.tolist(), k)
+                    rep.rounding_level += 1
+                    key = how.split(" ")[0]
+                    rep.how[key] = rep.how.get(key, 0) + 1
+            g = float(inp.gamma[t, i])
+            xn.append([g * float(s[k]) + (1.0 - g) * x[i][k] for k in range(d)])
+        x = xn
+    if not np.array_equal(tr.final, np.array(x)):
+        _fail(T, -1, "x(T)", tr.final.tolist(), x)
+    if tr.n_approx != rep.rounding_level:
+        _fail(T, -1, "count of rounding-level centerpoints", tr.n_approx, rep.rounding_level)
+    return rep

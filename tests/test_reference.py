@@ -1,0 +1,156 @@
+"""The kernel against the independent reference of Algorithm 1 (tests/reference.py), on generated
+scenarios in d = 2 and 3, both readings (include_self false/true), every fault strategy, every
+graph kind; and the reference's own parts against exact computations."""
+
+from fractions import Fraction
+
+import numpy as np
+import pytest
+import reference
+from hypothesis import event, given, settings
+from hypothesis import strategies as st
+from oracles import depth_general_position_oracle
+
+from conftest import examples
+from ppadrc import dynamics
+from ppadrc.errors import DegenerateInputError
+from ppadrc.faults import messages_for_round
+from ppadrc.geometry.depth import halfspace_depth
+from ppadrc.scenario import FAULT_KINDS, load_scenario
+from ppadrc.testing.strategies import point_sets, scenarios
+
+
+def check_or_stop(sc, seed, run):
+    """reference.check_run; a run the kernel stops with DegenerateInputError (no representable
+    centerpoint found; F2/F5, the 3-D kernel's domain) has no transcript to compare and is
+    counted as a Hypothesis event instead."""
+    try:
+        return reference.check_run(sc, seed, run)
+    except DegenerateInputError:
+        event("kernel stopped: DegenerateInputError")
+        return None
+
+
+@given(scenarios(d=2, max_iterations=20), st.integers(0, 3))
+def test_kernel_matches_reference_2d(sc, run):
+    rep = reference.check_run(sc, seed=5, run=run)
+    assert rep.sets + rep.empty == sc.n_normal * sc.iterations
+    assert rep.empty == 0  # within the hypotheses every agent hears someone
+    event(f"rounding-level centerpoints: {rep.rounding_level > 0}")
+
+
+@settings(max_examples=examples(0.5))
+@given(scenarios(d=3, max_normal=8, max_faulty=2, max_iterations=8), st.integers(0, 3))
+def test_kernel_matches_reference_3d(sc, run):
+    rep = check_or_stop(sc, 7, run)
+    if rep is not None:
+        assert rep.empty == 0 and rep.sets == sc.n_normal * sc.iterations
+
+
+@pytest.mark.parametrize("kind", FAULT_KINDS)
+@pytest.mark.parametrize("d", [2, 3])
+def test_kernel_matches_reference_for_every_fault_strategy(d, kind):
+    @settings(max_examples=examples(0.2 if d == 2 else 0.1))
+    @given(
+        scenarios(d=d, max_normal=8, max_faulty=2, max_iterations=10, fault_kinds=(kind,)),
+        st.integers(0, 2),
+    )
+    def check(sc, run):
+        assert sc.faulty["strategy"]["kind"] == kind
+        check_or_stop(sc, 11, run)
+
+    check()
+
+
+@pytest.mark.parametrize("name", ["paper-2d", "paper-2d-partial", "paper-privacy", "paper-3d"])
+def test_kernel_matches_reference_on_presets(name):
+    sc = load_scenario(name).replace(iterations=12)
+    rep = reference.check_run(sc, seed=0, run=2)
+    assert rep.sets == sc.n_normal * sc.iterations
+
+
+# ----------------------------------------------------------------------------------------------
+# the reference's parts
+# ----------------------------------------------------------------------------------------------
+
+
+def test_sigma_is_the_correctly_rounded_power():
+    """Both the kernel's σ(t) and the reference's are the correctly rounded λυ^t."""
+    for lam, ups in [(2.0, 0.75), (0.37, 0.6), (1.3, 0.95), (1e-3, 0.5)]:
+        sc = load_scenario("paper-privacy").replace(
+            noise={"scale": lam, "decay": ups, "dims": None}, iterations=400, allow_violations=True
+        )
+        want = [reference.sigma(lam, ups, t) for t in range(400)]
+        assert dynamics.noise_sd(sc).tolist() == want
+
+
+@given(point_sets(d=3, n_min=1, n_max=9), st.data())
+def test_depth_3d_oracle_matches_the_general_position_oracle_and_the_library(pts, data):
+    z = pts[data.draw(st.integers(0, len(pts) - 1))] if data.draw(st.booleans()) else None
+    if z is None:
+        z = np.asarray(data.draw(st.lists(st.integers(-2, 2), min_size=3, max_size=3)), float)
+    dep = reference.depth_3d_exact(pts, z)
+    gp = depth_general_position_oracle(pts, z)
+    if gp is not None:
+        assert dep == gp
+    assert dep == int(halfspace_depth(pts, z[None])[0])
+
+
+def test_depth_3d_oracle_degenerate_cases():
+    pts = np.array([[0, 0, 0], [1, 0, 0], [2, 0, 0], [0, 0, 0]], float)  # collinear + duplicate
+    assert reference.depth_3d_exact(pts, [1.0, 0, 0]) == 2  # {x <= 1} or {x >= 1}: 3 and 2
+    assert reference.depth_3d_exact(pts, [0.5, 0, 0]) == 2
+    assert reference.depth_3d_exact(pts, [0, 0, 0]) == 2  # the duplicate counts twice
+    assert reference.depth_3d_exact(pts, [0, 1, 0]) == 0
+    square = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]], float)  # coplanar
+    assert reference.depth_3d_exact(square, [0.5, 0.5, 0]) == 2
+    assert reference.depth_3d_exact(square, [0.5, 0.5, 1e-300]) == 0
+
+
+@given(st.sampled_from([k for k in FAULT_KINDS]), st.data())
+def test_reference_fault_rules_match_the_library(kind, data):
+    from ppadrc.testing.strategies import fault_strategies
+
+    strat = data.draw(fault_strategies(2, kinds=(kind,)))
+    nb = data.draw(st.integers(1, 5))
+    y = np.asarray(
+        data.draw(st.lists(st.lists(st.floats(-5, 5), min_size=2, max_size=2), min_size=nb,
+                           max_size=nb))
+    )  # fmt: skip
+    U = np.random.default_rng(0).random((3, 2, nb, 2))
+    got = messages_for_round(strat, U, 1, y, 2)
+    for f in range(2):
+        for r in range(nb):
+            want = reference.faulty_message(strat, U, 1, f, r, y)
+            want = [np.nan, np.nan] if want is None else want
+            assert np.array_equal(got[f, r], want, equal_nan=True)
+
+
+def test_distance_bound_on_a_single_point_region():
+    """Four points in convex position: D_2 is the intersection of the diagonals, here the
+    rational (1/3, 1/3), which no double equals. The rounded point is proven within 1e-15 of it
+    (exact 2-D distance) but not within 1e-17; a far point is rejected."""
+    pts = np.array([[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 0.5]])
+    # diagonals (0,0)-(1,1) and (1,0)-(0,0.5): x = y and x + 2y = 1 -> (1/3, 1/3)
+    s = np.array([1 / 3, 1 / 3])
+    assert reference.exact_depth(pts, s) < 2
+    assert reference.exact_depth(pts, [Fraction(1, 3), Fraction(1, 3)]) == 2
+    ok, how = reference.distance_bound_to_depth_region(pts, s, 2, Fraction(1e-15))
+    assert ok and how.startswith("exact")
+    assert not reference.distance_bound_to_depth_region(pts, s, 2, Fraction(1e-17))[0]
+    assert not reference.distance_bound_to_depth_region(pts, [0.3, 0.3], 2, Fraction(1e-3))[0]
+
+
+def test_reference_detects_a_wrong_transcript(monkeypatch):
+    """The reference is not vacuous: a kernel whose update is off by one ulp is caught."""
+    sc = load_scenario("paper-privacy").replace(iterations=5)
+    real = dynamics.run
+
+    def skewed(*a, **k):
+        tr = real(*a, **k)
+        tr.final = np.nextafter(tr.final, np.inf)
+        return tr
+
+    monkeypatch.setattr(dynamics, "run", skewed)
+    with pytest.raises(reference.ReferenceMismatch, match="x\\(T\\)"):
+        reference.check_run(sc, 0, 0)
