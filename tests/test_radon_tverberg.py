@@ -127,6 +127,13 @@ def _mopen(vecs, wts):
     return out
 
 
+def _float_direction(v) -> list[float]:
+    """A float vector parallel to the integer vector v up to a relative 2**-60 (huge integers
+    from mixed magnitudes are shifted down first; ambiguous signs are recomputed exactly)."""
+    s = max(abs(a).bit_length() for a in v) - 62
+    return [float(a >> s) if s > 0 else float(a) for a in v]
+
+
 def _mopen_uncached(vecs, wts):
     # merge positively parallel vectors
     merged = {}
@@ -143,7 +150,7 @@ def _mopen_uncached(vecs, wts):
     if dim == 1:
         pos = int(wts[[v[0] > 0 for v in vecs]].sum())
         return min(pos, total - pos)
-    wf = np.array([[float(a) for a in v] for v in vecs])
+    wf = np.array([_float_direction(v) for v in vecs])
     wf /= np.linalg.norm(wf, axis=1, keepdims=True)
     combos = np.array(list(itertools.combinations(range(len(vecs)), dim - 1)), dtype=np.int64)
     best = total
@@ -580,6 +587,23 @@ def test_radon_certificate_replay_and_json():
     assert np.array_equal(root, res.point)
     assert idx.size == cert["leaves"]
     assert cert["failure_bound_at_guarantee"] <= DELTA
+
+
+def test_radon_default_rng_is_deterministic():
+    """rng=None uses the registry's fixed DEFAULT_SEED: repeated calls agree, and agree with an
+    explicit rng=DEFAULT_SEED (it used to draw from OS entropy)."""
+    from ppadrc.geometry.registry import DEFAULT_SEED, centerpoint_batch
+
+    pts = np.random.default_rng(5).normal(size=(60, 2))
+    a = centerpoint(pts, "radon")
+    b = centerpoint(pts, "radon")
+    c = centerpoint(pts, "radon", rng=DEFAULT_SEED)
+    assert np.array_equal(a.point, b.point) and np.array_equal(a.point, c.point)
+    assert a.certificate["seed"] == b.certificate["seed"]
+    sets = np.random.default_rng(6).normal(size=(3, 40, 3))
+    p1, d1 = centerpoint_batch(sets, "radon")
+    p2, d2 = centerpoint_batch(sets, "radon")
+    assert np.array_equal(p1, p2) and np.array_equal(d1, d2)
 
 
 @settings(max_examples=120, **SETTINGS)

@@ -6,6 +6,10 @@ certificate where the algorithm has one. ``centerpoint`` always reports the *exa
 of the returned point (computed by :func:`ppadrc.geometry.depth.halfspace_depth`), so a caller can
 check the guarantee instead of trusting it.
 
+Determinism: randomized algorithms (``radon``) draw from ``rng``; ``rng=None`` means the fixed
+seed ``DEFAULT_SEED`` (0), so every call with the same input returns the same point. Pass an
+int seed or a ``numpy.random.Generator`` for other (independent) draws.
+
 Paper notation: for a set of |N| points in R^d an algorithm with guarantee g tolerates
 n_f < g(|N|, d) faulty points (a point of depth > n_f lies in the convex hull of the normal
 points); the fault condition (eq. 5 of the paper) must use the algorithm's real g.
@@ -97,6 +101,14 @@ class CenterpointAlgorithm:
 
 _REGISTRY: dict[str, CenterpointAlgorithm] = {}
 
+DEFAULT_SEED = 0  # the seed of ``rng=None`` (module docstring)
+
+
+def _generator(rng: np.random.Generator | int | None) -> np.random.Generator:
+    if isinstance(rng, np.random.Generator):
+        return rng
+    return np.random.default_rng(DEFAULT_SEED if rng is None else rng)
+
 
 def register(alg: CenterpointAlgorithm) -> CenterpointAlgorithm:
     if alg.name in _REGISTRY:
@@ -153,6 +165,7 @@ def centerpoint(
     """Compute a centerpoint s of ``points`` (shape (n, d)) with the named algorithm.
 
     The returned ``depth`` is the exact Tukey depth of the point (``verify=False`` skips it).
+    ``rng``: Generator, int seed, or None for the fixed ``DEFAULT_SEED`` (deterministic).
     """
     from .depth import halfspace_depth
 
@@ -160,7 +173,7 @@ def centerpoint(
     pts = as_points(points)
     n, d = pts.shape
     _check_supported(alg, n, d)
-    gen = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
+    gen = _generator(rng)
     point, cert = alg.compute(pts, gen)
     point = np.asarray(point, dtype=np.float64).reshape(d)
     depth = int(halfspace_depth(pts, point[None, :])[0]) if verify else None
@@ -180,7 +193,8 @@ def centerpoint_batch(
     """Centerpoints of many independent point sets at once.
 
     point_sets: array of shape (B, n, d). Returns (points (B, d), exact depths (B,)).
-    Falls back to a loop over ``compute`` for algorithms without a batched kernel.
+    Falls back to a loop over ``compute`` for algorithms without a batched kernel. ``rng`` as in
+    ``centerpoint`` (None: the fixed ``DEFAULT_SEED``).
     """
     from .depth import halfspace_depth
 
@@ -188,7 +202,7 @@ def centerpoint_batch(
     sets = as_point_batch(point_sets)
     b, n, d = sets.shape
     _check_supported(alg, n, d)
-    gen = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
+    gen = _generator(rng)
     if alg.compute_batch is not None:
         return alg.compute_batch(sets, gen)
     out = np.empty((b, d))
