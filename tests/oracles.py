@@ -114,3 +114,79 @@ def depth_random_directions_upper(points, z, rng, k=200) -> int:
 
 def as_np(x):
     return np.asarray(x, dtype=np.float64)
+
+
+def _cross3(a, b):
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+
+def _dot(a, b):
+    return sum(x * y for x, y in zip(a, b))
+
+
+def _min_open_count_2d(V) -> int:
+    """min over generic directions u of #{v in V: u.v > 0} for non-zero 2-D vectors (exact):
+    the minimum of the closed counts over the directions ±perp(v_i) and their neighbours, as in
+    ``depth_2d_oracle`` for the query 0."""
+    if not V:
+        return 0
+    best = len(V)
+    for vi in V:
+        for sgn in (1, -1):
+            u = (-vi[1] * sgn, vi[0] * sgn)
+            pos = same = opp = 0
+            for w in V:
+                t = u[0] * w[0] + u[1] * w[1]
+                if t > 0:
+                    pos += 1
+                elif t == 0:
+                    if w[0] * vi[0] + w[1] * vi[1] > 0:
+                        same += 1
+                    else:
+                        opp += 1
+            best = min(best, pos + same, pos + opp)
+    return best
+
+
+def depth_3d_oracle(points, z) -> int:
+    """Exact 3-D Tukey depth of z (floats or Fractions), any position (duplicates, coplanar and
+    collinear subsets), O(n^4) in Fractions.
+
+    depth = #{p = z} + min over open cells C of the arrangement of the planes v^⊥ (v = p - z) on
+    the sphere of #{v : u.v > 0} (u in C): moving a closed halfspace's normal into an adjacent
+    open cell never increases its count. Every open cell has a vertex w = ±(v_i x v_j) (unless all
+    v are parallel); the cells around w count #{v : w.v > 0} plus, for the vectors V_0 with
+    w.v = 0, the 2-D minimum over the directions in w^⊥ (coordinates in the basis v_i, w x v_i)."""
+    V, neq = _frac_rows(points, z)
+    if not V:
+        return neq
+    best = None
+    for i in range(len(V)):
+        for j in range(i + 1, len(V)):
+            n = _cross3(V[i], V[j])
+            if not any(n):
+                continue
+            for w in (n, [-c for c in n]):
+                pos = sum(1 for v in V if _dot(w, v) > 0)
+                e2 = _cross3(w, V[i])
+                V0 = [(_dot(v, V[i]), _dot(v, e2)) for v in V if _dot(w, v) == 0]
+                c = pos + _min_open_count_2d(V0)
+                best = c if best is None else min(best, c)
+    if best is None:  # all v parallel to V[0]: open cells are u.v0 > 0 or < 0
+        same = sum(1 for v in V if _dot(v, V[0]) > 0)
+        best = min(same, len(V) - same)
+    return neq + best
+
+
+def depth_oracle(points, z) -> int:
+    """Exact Tukey depth in d = 1, 2, 3 (any position; floats or Fractions)."""
+    d = len(z)
+    if d == 1:
+        zf = z[0] if isinstance(z[0], Fraction) else Fraction(float(z[0]))
+        xs = [Fraction(float(p[0])) for p in points]
+        return min(sum(1 for x in xs if x <= zf), sum(1 for x in xs if x >= zf))
+    if d == 2:
+        return depth_2d_oracle(points, z)
+    if d == 3:
+        return depth_3d_oracle(points, z)
+    raise ValueError("depth_oracle: d <= 3")

@@ -11,7 +11,7 @@ from oracles import (
     depth_random_directions_upper,
 )
 
-from ppadrc.errors import ParameterError
+from ppadrc.errors import DegenerateInputError, ParameterError
 from ppadrc.geometry.depth import halfspace_depth
 from ppadrc.testing.strategies import point_sets, queries_for
 
@@ -157,12 +157,21 @@ def test_depth_large_n_against_oracle_sample():
         (np.zeros((3, 2)), np.zeros((1, 3))),
         (np.zeros(3), np.zeros(3)),
         (np.zeros((3, 5)), np.zeros((1, 5))),
-        (np.array([[1.0, 0.0], [1e-300, 0.0]]), np.zeros((1, 2))),
     ],
 )
 def test_depth_bad_input(points, queries):
     with pytest.raises(ParameterError):
         halfspace_depth(points, queries)
+
+
+def test_depth_tiny_beside_unit_is_exact():
+    """1e-300 beside 1 used to be rejected (products underflowed); it is exact now. Only spans
+    that an exact power-of-two scaling cannot hold (e.g. 5e-324 beside 1) are refused."""
+    pts = np.array([[1.0, 0.0], [1e-300, 0.0], [0.0, 1e-300], [1e-300, 1e-300], [-1.0, 1.0]])
+    qs = np.vstack([pts, np.zeros((1, 2)), [[5e-301, 5e-301]]])
+    assert list(halfspace_depth(pts, qs)) == [depth_2d_oracle(pts, q) for q in qs]
+    with pytest.raises(DegenerateInputError, match="points"):
+        halfspace_depth(np.array([[1.0, 0.0], [5e-324, 0.0]]), np.zeros((1, 2)))
 
 
 def test_depth_1d():

@@ -24,8 +24,10 @@ What is asserted:
 from __future__ import annotations
 
 import itertools
+import json
 import math
 from fractions import Fraction
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -47,6 +49,7 @@ from ppadrc.geometry.exact import (
     guarantee,
     tukey_median,
 )
+from ppadrc.geometry.kernels import centerpoint_3d, centerpoint_3d_certified
 
 # families where a representable point of depth >= ceil(n/(d+1)) is known to exist
 STRICT = (
@@ -552,8 +555,8 @@ def test_bad_input():
         tukey_median(np.zeros((0, 3)))
     with pytest.raises(ParameterError):
         tukey_median(np.random.default_rng(0).normal(size=(MAX_N[3] + 1, 3)))
-    with pytest.raises(ParameterError):
-        tukey_median([[1.0, 0.0], [0.0, 2.0**-160], [1.0, 1.0]])  # exact predicates underflow
+    with pytest.raises(DegenerateInputError):
+        tukey_median([[1.0, 0.0], [0.0, 5e-324], [1.0, 1.0]])  # no exact scaling to [-1, 1]
     with pytest.raises(ParameterError):
         centerpoint([["a", "b"]], "exact")
     sets = np.random.default_rng(0).normal(size=(3, 6, 3))
@@ -572,6 +575,44 @@ def test_bad_input():
     with pytest.raises(ParameterError):
         exact3d_batch(bad)
     tiny = sets.copy()
-    tiny[2, 0, 0] = 2.0**-160
-    with pytest.raises(ParameterError):
+    tiny[2, 0, 0] = 5e-324  # beside a coordinate 4: no exact power-of-two scaling
+    tiny[2, 0, 1] = 4.0
+    with pytest.raises(DegenerateInputError, match="point_sets"):
         exact3d_batch(tiny)
+
+
+# ----------------------------------------------------------------------------------------------
+# the per-set 3-D kernel of the dynamics: paper-3d regression sets (issue 6)
+# ----------------------------------------------------------------------------------------------
+
+_DATA = Path(__file__).parent / "data"
+
+
+def _fixture_sets():
+    out = []
+    for name in ("paper3d_rounding_failures.json", "paper3d_rounding_hard_sets.json"):
+        doc = json.loads((_DATA / name).read_text())
+        for s in doc["sets"]:
+            pts = np.array([[float.fromhex(c) for c in p] for p in s["points"]])
+            out.append(pytest.param(pts, id=f"{doc['commit']}-run{s['run']}-t{s['t']}"))
+    return out
+
+
+@pytest.mark.parametrize("pts", _fixture_sets())
+def test_paper3d_rounding_sets_get_a_rigorous_tight_bound(pts):
+    """Sets on which ``centerpoint_3d`` aborted the paper-3d experiment (the set collapsed to a
+    cluster a few ulps to 1e-4 wide plus far points; D_k holds no double). The kernel returns its
+    point's exact depth and, below k, a distance bound within the dynamics' rounding-level
+    tolerance 2**-40 * max|x| (``ROUNDING_TOL_REL``, not raised) whose certificate is checked
+    with the rational oracle: a point of D_k within the bound."""
+    from test_magnitudes import check_kernel_bound
+
+    from ppadrc.dynamics import ROUNDING_TOL_REL
+
+    m = len(pts)
+    out = np.empty(3)
+    cert = np.empty((2, 3))
+    dep, k, viol, e = centerpoint_3d_certified(pts, m, out, cert)
+    check_kernel_bound(pts, out, dep, k, viol, cert, e)
+    assert viol <= np.abs(pts).max() * ROUNDING_TOL_REL
+    assert centerpoint_3d(pts, m, np.empty(3)) == (dep, k, viol)

@@ -6,6 +6,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from oracles import depth_2d_oracle
 from scipy.optimize import linprog
+from test_magnitudes import check_kernel_bound, run_kernel_2d
 
 from ppadrc.errors import DegenerateInputError, ParameterError
 from ppadrc.geometry import centerpoint, centerpoint_batch
@@ -26,7 +27,8 @@ def chebyshev_margin(pts, k):
                 continue
             cr = e[0] * (pts[:, 1] - pts[i, 1]) - e[1] * (pts[:, 0] - pts[i, 0])
             nl, nr = int((cr > 0).sum()), int((cr < 0).sum())
-            a = np.array([e[1], -e[0]]) / np.linalg.norm(e)  # a.z <= a.p_i  <=> left side
+            u = e / np.abs(e).max()  # no underflow in the norm
+            a = np.array([u[1], -u[0]]) / np.linalg.norm(u)  # a.z <= a.p_i  <=> left side
             if nr <= k - 1:
                 rows.append(a)
                 rhs.append(a @ pts[i])
@@ -54,7 +56,11 @@ def check_exact2d(pts):
         p, dep, viol = exact2d_batch(pts[None], strict=False)
         assert dep[0] == depth_2d_oracle(pts, p[0]) < k
         assert viol[0] <= 2.0**-44 * np.abs(pts).max()
-        assert chebyshev_margin(pts, k) <= 1e-9
+        # the bound is rigorous: a point of D_k within it (oracle-checked certificate)
+        check_kernel_bound(pts, *run_kernel_2d(pts))
+        nz = np.abs(pts[pts != 0])
+        if nz.size and nz.max() <= 2.0**60 * nz.min():  # the float LP is meaningful
+            assert chebyshev_margin(pts, k) <= 1e-9
         return False
     assert res.guarantee == k
     assert res.depth == depth_2d_oracle(pts, res.point)  # independent oracle
@@ -88,6 +94,7 @@ def test_exact2d_batch_padded_counts(nmax, seed):
         assert deps[s] == halfspace_depth(X[s, :m], pts[s])[0]
         if deps[s] < guarantee(m):  # rounding-level: no double in the real depth region found
             assert viol[s] <= 2.0**-44 * np.abs(X[s, :m]).max()
+            check_kernel_bound(X[s, :m], *run_kernel_2d(X[s, :m]))
             assert chebyshev_margin(X[s, :m], guarantee(m)) <= 1e-9
 
 

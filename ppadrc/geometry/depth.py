@@ -17,14 +17,15 @@ see ``_predicates``):
   formed: all predicates are determinants with the fixed vectors as leading rows. depth =
   #{p = z} + F(V). Cost O(n^{d-1} log n) per query.
 
-Coordinates are rescaled by a power of two (exact) before evaluation; non-zero coordinates more
-than 2**-150 times smaller than the largest are rejected, since exact products could underflow.
+Points and queries are rescaled together by a power of two (exact, ``_scaling.scale_exact``) so
+that every coordinate has magnitude < 1; the predicates are exact for any such input, tiny and
+subnormal coordinates included. Input whose magnitudes span too far for an exact scaling (about
+2**1021) raises ``DegenerateInputError``.
 """
 
 from __future__ import annotations
 
 import itertools
-import math
 
 import numpy as np
 from numba import njit
@@ -32,8 +33,7 @@ from numba import njit
 from .._validate import as_points
 from ..errors import ParameterError
 from ._predicates import PERMS, det_sign, orient2d
-
-_MIN_REL = 2.0**-150
+from ._scaling import SCALE_FAILED, pow2_exponent_with, scale_exact, scale_rows
 
 
 def _prepare(points, queries) -> tuple[np.ndarray, np.ndarray]:
@@ -43,19 +43,8 @@ def _prepare(points, queries) -> tuple[np.ndarray, np.ndarray]:
     if q.ndim == 1:
         q = q[None, :]
     q = as_points(q, "queries", dim=d)
-    m = max(float(np.max(np.abs(pts))), float(np.max(np.abs(q))))
-    if m == 0.0:
-        return pts.copy(), q.copy()
-    _, e = math.frexp(m)
-    both = np.concatenate([pts.ravel(), q.ravel()])
-    nz = np.abs(both[both != 0.0])
-    if nz.size and float(nz.min()) < m * _MIN_REL:
-        raise ParameterError(
-            "points",
-            "non-zero coordinates span more than 2**150 in magnitude; exact depth predicates "
-            "would underflow (rescale or round the tiny coordinates)",
-        )
-    return np.ldexp(pts, -e), np.ldexp(q, -e)
+    (P, Q), _ = scale_exact(pts, q, name="points")
+    return P, Q
 
 
 # ----------------------------------------------------------------------------------------------
@@ -582,8 +571,9 @@ _PERMS3, _PSIGNS3 = PERMS[3]
 def depth3d_one(P, z, cf, cd, perms, psigns):
     """Exact Tukey depth of z (3,) w.r.t. P (m, 3) inside numba code.
 
-    Pass ``cf=_CF3, cd=_CD3, perms=_PERMS3, psigns=_PSIGNS3`` (module constants). Input must be
-    pre-scaled as in ``_prepare`` (coordinates of magnitude <= ~1, none tiny but non-zero).
+    Pass ``cf=_CF3, cd=_CD3, perms=_PERMS3, psigns=_PSIGNS3`` (module constants, copied). Input
+    must be pre-scaled together (``_scaling``: every coordinate of magnitude <= 1); use
+    ``depth3d_raw`` for raw coordinates.
     """
     Q = np.empty((1, 3))
     Q[0] = z
@@ -591,11 +581,40 @@ def depth3d_one(P, z, cf, cd, perms, psigns):
 
 
 @njit(cache=True)
+def depth3d_raw(buf, m, z):
+    """Exact Tukey depth of z (3,) w.r.t. buf[:m] (raw coordinates, scaled here with the shared
+    guard); ``SCALE_FAILED`` (-2) for non-finite or unscalable input."""
+    e = pow2_exponent_with(buf, m, z)
+    P = np.empty((m, 3))
+    Z = np.empty((1, 3))
+    Z[0] = z
+    Zs = np.empty((1, 3))
+    if not (scale_rows(buf, m, e, P) and scale_rows(Z, 1, e, Zs)):
+        return SCALE_FAILED
+    return depth3d_one(P, Zs[0], _CF3.copy(), _CD3.copy(), _PERMS3.copy(), _PSIGNS3.copy())
+
+
+@njit(cache=True)
 def depth2d_one(P, zx, zy):
-    """Exact Tukey depth of (zx, zy) w.r.t. P (m, 2) inside numba code."""
+    """Exact Tukey depth of (zx, zy) w.r.t. P (m, 2) inside numba code (raw coordinates: scaled
+    here with the shared guard); ``SCALE_FAILED`` (-2) for non-finite or unscalable input."""
     m = P.shape[0]
-    px = np.ascontiguousarray(P[:, 0])
-    py = np.ascontiguousarray(P[:, 1])
+    Z = np.empty((1, 2))
+    Z[0, 0] = zx
+    Z[0, 1] = zy
+    e = pow2_exponent_with(P, m, Z[0])
+    S = np.empty((m, 2))
+    Zs = np.empty((1, 2))
+    if not (scale_rows(P, m, e, S) and scale_rows(Z, 1, e, Zs)):
+        return SCALE_FAILED
+    px = np.ascontiguousarray(S[:, 0])
+    py = np.ascontiguousarray(S[:, 1])
     return _depth2d_one(
-        px, py, zx, zy, np.empty(m, dtype=np.int64), np.empty(m), np.empty(m, dtype=np.int64)
+        px,
+        py,
+        Zs[0, 0],
+        Zs[0, 1],
+        np.empty(m, dtype=np.int64),
+        np.empty(m),
+        np.empty(m, dtype=np.int64),
     )

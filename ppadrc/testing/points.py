@@ -1,20 +1,29 @@
 """Hypothesis strategies for point sets, including adversarial and degenerate families.
 
-Public through :mod:`ppadrc.testing.strategies`.
+Public through :mod:`ppadrc.testing.strategies`. Every family is built from Hypothesis
+primitives (integers, bounded floats, sampled exponents), so a failing example shrinks to a small
+readable point set (few points, small integers, short floats).
 
 Families (``point_sets(kind=...)``):
-- ``gaussian``: i.i.d. normal coordinates (general position with probability 1);
+- ``gaussian``: bounded floats in [-3, 3] (general position for generic draws);
 - ``grid``: small integers (many duplicates, collinear and coplanar subsets);
-- ``moment``: points on the moment curve (t, t^2, ..., t^d) (coordinate-wise median can have
-  depth 1);
-- ``duplicates``: a gaussian set with some points repeated;
+- ``moment``: points (t, t^2, ..., t^d) on the moment curve for drawn t in [-2, 2] (the
+  coordinate-wise median can have depth 1);
+- ``duplicates``: a float set with some points repeated;
 - ``collinear``: integer multiples of an integer direction plus an integer offset;
-- ``coplanar_axis``: a gaussian set with the last coordinate fixed (d >= 3);
+- ``coplanar_axis``: a float set with the last coordinate fixed (d >= 3);
 - ``coplanar_tilted``: integer points on an integer plane x_d = c - sum of the others (d >= 3);
-- ``scaled``: gaussian scaled by 1e-6 or 1e6.
+- ``scaled``: floats scaled by 1e-6 or 1e6;
+- ``mixed_magnitude``: coordinates m * 2**E with mantissas m (small integers, or floats with
+  0.25 <= |m| <= 2) and exponents E drawn per point from {-600, -300, 0, 400} (magnitudes
+  spanning up to 2**1000: points at 2**-600 beside points at 1 and at 2**400), plus exact
+  duplicates; exact predicates must not underflow and depth regions sit in clusters far
+  smaller than the set.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 from hypothesis import strategies as st
@@ -28,11 +37,36 @@ KINDS = (
     "coplanar_axis",
     "coplanar_tilted",
     "scaled",
+    "mixed_magnitude",
 )
+
+# exponents of the mixed-magnitude family: 2**-600, 2**-300, 1, 2**400 (span 2**1000)
+MIXED_EXPONENTS = (-600, -300, 0, 400)
 
 
 def _rng(draw) -> np.random.Generator:
+    """A numpy Generator from a drawn seed (kept for strategies that need one; point sets are
+    built from Hypothesis primitives instead)."""
     return np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
+
+
+def _floats(lo: float, hi: float):
+    """Floats in [lo, hi] with bounded exponents: 0 or |v| >= 2**-60 (no accidental magnitude
+    spans; the ``mixed_magnitude`` family makes those on purpose)."""
+    return st.floats(lo, hi, allow_nan=False, allow_infinity=False, allow_subnormal=False).filter(
+        lambda v: v == 0.0 or abs(v) >= 2.0**-60
+    )
+
+
+def _matrix(draw, n: int, d: int, elements) -> np.ndarray:
+    rows = draw(st.lists(st.lists(elements, min_size=d, max_size=d), min_size=n, max_size=n))
+    return np.array(rows, dtype=np.float64).reshape(n, d)
+
+
+def _repeat(draw, base: np.ndarray, n: int) -> np.ndarray:
+    """n rows, each a copy of a drawn row of ``base`` (duplicates)."""
+    idx = draw(st.lists(st.integers(0, base.shape[0] - 1), min_size=n, max_size=n))
+    return base[np.array(idx, dtype=np.int64)]
 
 
 @st.composite
@@ -44,31 +78,42 @@ def point_sets(
     kinds = [k for k in KINDS if d >= 3 or not k.startswith("coplanar")]
     kind = draw(st.sampled_from(kinds)) if kind is None else kind
     n = draw(st.integers(n_min, n_max))
-    rng = _rng(draw)
     if kind == "gaussian":
-        x = rng.normal(size=(n, d))
+        x = _matrix(draw, n, d, _floats(-3.0, 3.0))
     elif kind == "grid":
-        x = rng.integers(-2, 3, size=(n, d)).astype(float)
+        x = _matrix(draw, n, d, st.integers(-2, 2))
     elif kind == "moment":
-        t = rng.uniform(-2, 2, size=n)
+        t = np.array(draw(st.lists(_floats(-2.0, 2.0), min_size=n, max_size=n)))
         x = np.stack([t ** (j + 1) for j in range(d)], axis=1)
     elif kind == "duplicates":
-        base = rng.normal(size=(max(1, (n + 1) // 2), d))
-        x = base[rng.integers(0, base.shape[0], size=n)]
+        base = _matrix(draw, max(1, (n + 1) // 2), d, _floats(-3.0, 3.0))
+        x = _repeat(draw, base, n)
     elif kind == "collinear":
-        t = rng.integers(-4, 5, size=n).astype(float)
-        v = rng.integers(-3, 4, size=d).astype(float)
+        t = np.array(draw(st.lists(st.integers(-4, 4), min_size=n, max_size=n)), dtype=float)
+        v = np.array(draw(st.lists(st.integers(-3, 3), min_size=d, max_size=d)), dtype=float)
         if not v.any():
             v[0] = 1.0
-        x = t[:, None] * v[None, :] + rng.integers(-2, 3, size=d)
+        o = np.array(draw(st.lists(st.integers(-2, 2), min_size=d, max_size=d)), dtype=float)
+        x = t[:, None] * v[None, :] + o
     elif kind == "coplanar_axis":
-        x = rng.normal(size=(n, d))
-        x[:, -1] = float(rng.integers(-2, 3))
+        x = _matrix(draw, n, d, _floats(-3.0, 3.0))
+        x[:, -1] = float(draw(st.integers(-2, 2)))
     elif kind == "coplanar_tilted":
-        x = rng.integers(-3, 4, size=(n, d)).astype(float)
-        x[:, -1] = float(rng.integers(-2, 3)) - x[:, :-1].sum(axis=1)
+        x = _matrix(draw, n, d, st.integers(-3, 3))
+        x[:, -1] = float(draw(st.integers(-2, 2))) - x[:, :-1].sum(axis=1)
     elif kind == "scaled":
-        x = rng.normal(size=(n, d)) * draw(st.sampled_from([1e-6, 1e6]))
+        x = _matrix(draw, n, d, _floats(-3.0, 3.0)) * draw(st.sampled_from([1e-6, 1e6]))
+    elif kind == "mixed_magnitude":
+        n_base = max(1, n - draw(st.integers(0, n // 2)))
+        signed = st.tuples(st.sampled_from([-1.0, 1.0]), st.floats(0.25, 2.0))
+        mant = st.one_of(st.integers(-3, 3).map(float), signed.map(lambda t: t[0] * t[1]))
+        exps = draw(st.lists(st.sampled_from(MIXED_EXPONENTS), min_size=n_base, max_size=n_base))
+        base = _matrix(draw, n_base, d, mant)
+        base = np.array(
+            [[math.ldexp(c, e) for c in row] for row, e in zip(base, exps)], dtype=np.float64
+        ).reshape(n_base, d)
+        extra = _repeat(draw, base, n - n_base) if n > n_base else np.empty((0, d))
+        x = np.vstack([base, extra])
     else:
         raise ValueError(f"unknown kind {kind!r}")
     return np.ascontiguousarray(x, dtype=np.float64)
@@ -77,14 +122,19 @@ def point_sets(
 @st.composite
 def queries_for(draw, points: np.ndarray, k_max: int = 4):
     """Queries that stress the depth function: data points, the mean, midpoints of data
-    points (on hull faces / edges), the origin and a random point near the set."""
-    rng = _rng(draw)
+    points (on hull faces / edges), the origin and a point near the set."""
     n, d = points.shape
-    qs = [points[rng.integers(0, n)], points.mean(axis=0), np.zeros(d)]
+    i = draw(st.integers(0, n - 1))
+    with np.errstate(over="ignore"):
+        mean = points.mean(axis=0)
+        if not np.all(np.isfinite(mean)):
+            mean = points[0].copy()
+    qs = [points[i], mean, np.zeros(d)]
     if n >= 2:
-        i, j = rng.integers(0, n, size=2)
-        qs.append(0.5 * (points[i] + points[j]))
+        a, b = draw(st.integers(0, n - 1)), draw(st.integers(0, n - 1))
+        qs.append(0.5 * points[a] + 0.5 * points[b])
     span = float(np.abs(points).max()) or 1.0
-    qs.append(points.mean(axis=0) + rng.normal(size=d) * span * 0.3)
+    off = np.array(draw(st.lists(_floats(-0.3, 0.3), min_size=d, max_size=d)))
+    qs.append(mean + off * span)
     k = draw(st.integers(1, min(k_max, len(qs))))
     return np.array(qs[:k])
