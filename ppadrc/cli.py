@@ -1,9 +1,10 @@
 """Command-line interface: ``ppadrc --help``. Every command prints JSON to stdout.
 
 Contract: a command's result is one JSON document on stdout, exit code 0. Bad input (including
-bad command-line usage) is one JSON error object ``{"error", "message", "parameter"}`` on
-stderr, exit code 2. Ctrl-C: JSON error, exit 130 (checkpoints kept). A closed stdout (e.g.
-``ppadrc ... | head``) ends quietly with exit code 141 (128 + SIGPIPE), without a traceback.
+bad command-line usage) is one JSON error object ``{"error", "message", "parameter"}`` on one
+line, the last line of stderr, exit code 2. Ctrl-C: JSON error, exit 130 (checkpoints kept).
+A closed stdout (e.g. ``ppadrc ... | head``) ends quietly with exit code 141 (128 + SIGPIPE),
+without a traceback.
 
 Each command is one small ``_cmd_*`` function registered on an argparse subparser in
 :func:`build_parser`; it returns the JSON-able result.
@@ -175,11 +176,11 @@ def _run(argv: Sequence[str] | None) -> int:
         args = build_parser().parse_args(argv)
         out = args.func(args)
     except PPADRCError as exc:
-        print(dumps(exc.to_json()), file=sys.stderr)
+        print(dumps(exc.to_json(), indent=None), file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         msg = {"error": "KeyboardInterrupt", "message": "interrupted; checkpoint kept"}
-        print(dumps(msg), file=sys.stderr)
+        print(dumps(msg, indent=None), file=sys.stderr)
         return EXIT_INTERRUPTED
     np.set_printoptions(precision=17)
     code = int(out.pop("exit_code", 0)) if isinstance(out, dict) else 0

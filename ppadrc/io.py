@@ -70,10 +70,10 @@ def to_jsonable(obj: Any, _path: str = "$") -> Any:
     return obj
 
 
-def dumps(obj: Any) -> str:
+def dumps(obj: Any, indent: int | None = 2) -> str:
     """Strict JSON text of ``obj`` (``allow_nan=False``; NaN/±inf raise
-    :class:`NonFiniteJSONError` naming where they are)."""
-    return json.dumps(to_jsonable(obj), indent=2, allow_nan=False)
+    :class:`NonFiniteJSONError` naming where they are). ``indent=None``: one line."""
+    return json.dumps(to_jsonable(obj), indent=indent, allow_nan=False)
 
 
 def atomic_write_text(path: str | os.PathLike, text: str) -> None:

@@ -156,6 +156,7 @@ def test_summary_rho_finite_when_noisy(tmp_path, capsys):
 
 def _json_error(rc, out, err, parameter):
     assert rc == 2 and out == ""
+    assert len(err.strip().splitlines()) == 1  # one line: the last line of stderr
     e = strict_loads(err)
     assert e["parameter"] == parameter, e
     return e

@@ -156,7 +156,7 @@ def test_resume_with_the_same_code_is_bit_identical(tmp_path, monkeypatch):
 
 def test_one_source_of_defaults(tmp_path, capsys, monkeypatch):
     """The CLI takes workers and chunk from the library (montecarlo.default_workers(),
-    DEFAULT_CHUNK); the summary records the number actually used."""
+    DEFAULT_CHUNK); the summary records the resolved number of workers."""
     ns = cli.build_parser().parse_args(["simulate"])
     assert ns.workers is None and ns.chunk is None
     monkeypatch.setattr(montecarlo, "default_workers", lambda: 1)

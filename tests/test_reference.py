@@ -154,3 +154,67 @@ def test_reference_detects_a_wrong_transcript(monkeypatch):
     monkeypatch.setattr(dynamics, "run", skewed)
     with pytest.raises(reference.ReferenceMismatch, match="x\\(T\\)"):
         reference.check_run(sc, 0, 0)
+
+
+# ----------------------------------------------------------------------------------------------
+# the generated scenarios
+# ----------------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("d", [2, 3])
+@given(data=st.data())
+def test_generated_scenarios_satisfy_the_hypotheses(d, data):
+    """Checked here independently of ppadrc.network: at every (t, i), with m = |N_i^in(t)| +
+    [include_self] (faulty in-neighbours counted), (d+1)·n_f < m; every agent hears someone
+    unless it hears itself; in d = 3 the received set has >= d + 3 = 6 points."""
+    sc = data.draw(scenarios(d=d, max_normal=8, max_iterations=6))
+    adj = dynamics.build_run_inputs(sc, 0, data.draw(st.integers(0, 3))).adj
+    nb = sc.n_normal
+    silent = sc.faulty["strategy"]["kind"] == "silent"
+    for t in range(sc.iterations):
+        for i in range(nb):
+            n_f = int(adj[t, i, nb:].sum())
+            n_in = int(adj[t, i, :].sum())
+            m = n_in + sc.include_self
+            assert (d + 1) * n_f < m
+            received = int(adj[t, i, :nb].sum()) + sc.include_self + (0 if silent else n_f)
+            assert received >= (d + 3 if d == 3 else 1)
+
+
+def _minimal(strategy, condition):
+    """The minimal example satisfying ``condition`` (search budget: 20 times the active
+    profile's example count)."""
+    from hypothesis import find
+
+    budget = settings().max_examples * 20
+    return find(strategy, condition, settings=settings(database=None, max_examples=budget))
+
+
+def test_scenarios_shrink_to_small_readable_cases():
+    """Built from Hypothesis primitives: the minimal scenario with a faulty agent has 2 normal
+    agents at 0.0, one round, one faulty agent, the simplest strategy and no noise."""
+    sc = _minimal(scenarios(d=2), lambda s: s.n_faulty >= 1)
+    assert sc.n_faulty == 1 and sc.iterations == 1
+    assert np.all(sc.initial_states == 0.0) and sc.n_normal <= 4
+    assert sc.faulty["strategy"] == {"kind": "fixed", "point": [0.0, 0.0]}
+
+
+@pytest.mark.parametrize(
+    "feature",
+    ["paper reading", "include_self", "partial noise", "explicit", "explicit, split tree",
+     "random graph", "complete", "uniform steps"],
+)  # fmt: skip
+def test_scenarios_cover_the_readings_and_graph_kinds(feature):
+    cond = {
+        "paper reading": lambda s: not s.include_self,
+        "include_self": lambda s: s.include_self,
+        "partial noise": lambda s: s.noise_scale > 0 and len(s.noisy_dims) < s.dimension,
+        "explicit": lambda s: s.graph["kind"] == "explicit",
+        "explicit, split tree": lambda s: (
+            s.graph["kind"] == "explicit" and s.graph["max_window"] > 1
+        ),
+        "random graph": lambda s: s.graph["kind"] == "random_in_neighbourhoods",
+        "complete": lambda s: s.graph["kind"] == "complete",
+        "uniform steps": lambda s: s.step_size["kind"] == "uniform",
+    }[feature]
+    assert cond(_minimal(scenarios(d=2), cond))
