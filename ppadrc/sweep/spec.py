@@ -304,8 +304,11 @@ def _validate_cell(index: int, params: dict[str, Any], data: dict[str, Any]) -> 
             exc.parameter, f"sweep cell {index} ({label}): {exc.message}{hint}"
         ) from None
     except HypothesisViolation as exc:
+        msg, prefix = str(exc), f"{exc.parameter}: "
+        if msg.startswith(prefix):
+            msg = msg[len(prefix) :]
         raise HypothesisViolation(
-            f"{exc.parameter or 'scenario'}: sweep cell {index} ({label}): {exc}",
+            f"{exc.parameter or 'scenario'}: sweep cell {index} ({label}): {msg}",
             parameter=exc.parameter,
         ) from None
 
