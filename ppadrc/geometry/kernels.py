@@ -73,8 +73,10 @@ def centerpoint_3d(buf, m, out):
     rounding-level certificate (``exact3d_rounding``): if no double of depth >= k exists but the
     LP centre y (an exact sum of two doubles) is certified in D_k, the point is fl(y) and the
     violation is |fl(y) - y| (exact two-sum errors, rounded up: about half an ulp); otherwise the
-    centre of the bounding box of the m - k + 1 points nearest the median, with the distance to
-    that box's farthest corner (D_k lies in their hull) as the violation. Every bound is rigorous.
+    correctly rounded exact rational vertex of D_k nearest the LP centre with its exact distance
+    rounded up (``_certify``); otherwise the centre of the bounding box of the m - k + 1 points
+    nearest the median, with the distance to that box's farthest corner (D_k lies in their
+    hull) as the violation. Every bound is rigorous.
     """
     cert = np.empty((2, 3))
     dep, k, viol, _ = centerpoint_3d_certified(buf, m, out, cert)
@@ -126,6 +128,30 @@ def centerpoint_3d_certified(buf, m, out, cert):
         dep = depth3d_raw(buf, m, out)
         viol = 0.0 if dep >= k else viol + 2.0**-1073
     return dep, k, viol, e
+
+
+@njit(cache=True)
+def local_scale(buf, m, k):
+    """max |coordinate| over the m - k + 1 points of buf[:m] nearest the coordinate-wise median
+    (Chebyshev distance): D_k lies in their hull, so this is the magnitude of the numbers a
+    point of D_k is made of -- the natural scale of a rounding-level tolerance, unaffected by a
+    far outlier (a Byzantine message at 2**400 would make max |buf| meaningless as a scale)."""
+    d = buf.shape[1]
+    med = np.empty(d)
+    for c in range(d):
+        med[c] = np.median(buf[:m, c])
+    dist = np.empty(m)
+    for q in range(m):
+        dq = 0.0
+        for c in range(d):
+            dq = max(dq, abs(buf[q, c] - med[c]))
+        dist[q] = dq
+    order = np.argsort(dist)
+    mx = 0.0
+    for q in range(m - k + 1):
+        for c in range(d):
+            mx = max(mx, abs(buf[order[q], c]))
+    return mx
 
 
 @njit(cache=True)
