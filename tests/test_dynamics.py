@@ -3,25 +3,15 @@ bad input. Agreement with the independent reference of Algorithm 1 is tests/test
 
 import numpy as np
 import pytest
-from hypothesis import event, given, settings
+from hypothesis import given, settings
 
 from conftest import examples
 from ppadrc import dynamics
-from ppadrc.errors import DegenerateInputError, HypothesisViolation, ParameterError
+from ppadrc.errors import HypothesisViolation, ParameterError
 from ppadrc.geometry.hull import hull_contains
 from ppadrc.montecarlo import simulate
 from ppadrc.scenario import load_scenario
 from ppadrc.testing.strategies import scenarios
-
-
-def run_or_stop(sc, seed, run=0, **kw):
-    """dynamics.run; a run stopped with DegenerateInputError (no representable centerpoint
-    found, findings F2/F5; the centerpoint kernels' domain) is counted as an event."""
-    try:
-        return dynamics.run(sc, seed=seed, run_index=run, **kw)
-    except DegenerateInputError:
-        event("kernel stopped: DegenerateInputError")
-        return None
 
 
 @given(scenarios(d=2, noise=False, max_iterations=30))
@@ -37,10 +27,9 @@ def test_safety_without_noise(sc):
 @settings(max_examples=examples(0.25))
 @given(scenarios(d=3, noise=False, max_normal=8, max_faulty=2, max_iterations=12))
 def test_safety_without_noise_3d(sc):
-    tr = run_or_stop(sc, 2)
-    if tr is not None:
-        pts = np.concatenate([tr.X.reshape(-1, 3), tr.S.reshape(-1, 3), tr.final])
-        assert hull_contains(sc.initial_states, pts, tol=1e-9).all()
+    tr = dynamics.run(sc, seed=2, run_index=0)
+    pts = np.concatenate([tr.X.reshape(-1, 3), tr.S.reshape(-1, 3), tr.final])
+    assert hull_contains(sc.initial_states, pts, tol=1e-9).all()
 
 
 def test_run_and_run_batch_agree():

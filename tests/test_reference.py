@@ -21,9 +21,11 @@ from ppadrc.testing.strategies import point_sets, scenarios
 
 
 def check_or_stop(sc, seed, run):
-    """reference.check_run; a run the kernel stops with DegenerateInputError (no representable
-    centerpoint found; F2/F5, the 3-D kernel's domain) has no transcript to compare and is
-    counted as a Hypothesis event instead."""
+    """reference.check_run, for inputs where the kernel may refuse: a run it stops with
+    DegenerateInputError (no representable centerpoint of the guaranteed depth found, the
+    "exact, or a clear error" contract; findings F2/F5) has no transcript to compare and is
+    counted as a Hypothesis event instead. Used only with ``extreme_values`` (mixed
+    magnitudes); on the default inputs every run must complete."""
     try:
         return reference.check_run(sc, seed, run)
     except DegenerateInputError:
@@ -42,9 +44,24 @@ def test_kernel_matches_reference_2d(sc, run):
 @settings(max_examples=examples(0.5))
 @given(scenarios(d=3, max_normal=8, max_faulty=2, max_iterations=8), st.integers(0, 3))
 def test_kernel_matches_reference_3d(sc, run):
-    rep = check_or_stop(sc, 7, run)
-    if rep is not None:
-        assert rep.empty == 0 and rep.sets == sc.n_normal * sc.iterations
+    rep = reference.check_run(sc, 7, run)
+    assert rep.empty == 0 and rep.sets == sc.n_normal * sc.iterations
+    event(f"rounding-level centerpoints: {rep.rounding_level > 0}")
+
+
+@pytest.mark.parametrize("d", [2, 3])
+def test_kernel_matches_reference_on_mixed_magnitudes(d):
+    """Initial states and fault placements with any normal double (e.g. 4.0 next to 1e-307)."""
+
+    @settings(max_examples=examples(0.25))
+    @given(
+        scenarios(d=d, max_normal=8, max_faulty=2, max_iterations=10, extreme_values=True),
+        st.integers(0, 3),
+    )
+    def check(sc, run):
+        check_or_stop(sc, 13, run)
+
+    check()
 
 
 @pytest.mark.parametrize("kind", FAULT_KINDS)
@@ -57,7 +74,7 @@ def test_kernel_matches_reference_for_every_fault_strategy(d, kind):
     )
     def check(sc, run):
         assert sc.faulty["strategy"]["kind"] == kind
-        check_or_stop(sc, 11, run)
+        reference.check_run(sc, 11, run)
 
     check()
 
