@@ -32,9 +32,7 @@ _common = dict(
 )
 settings.register_profile("fast", max_examples=60, derandomize=True, **_common)
 settings.register_profile("thorough", max_examples=1000, derandomize=True, **_common)
-settings.register_profile(
-    "search", max_examples=300, derandomize=False, database=None, **_common
-)
+settings.register_profile("search", max_examples=300, derandomize=False, database=None, **_common)
 settings.load_profile(os.environ.get(PROFILE_ENV, "fast"))
 
 
