@@ -8,6 +8,7 @@ import pytest
 
 from ppadrc.geometry.depth import halfspace_depth
 from ppadrc.geometry.exact2d import exact2d_batch
+from ppadrc.geometry.exact3d import exact3d_batch
 
 try:
     from depth.model.multivariate import halfspace as dd_halfspace  # data-depth (optional)
@@ -25,6 +26,20 @@ def test_bench_exact2d_n10(benchmark, sets_n10):
     exact2d_batch(sets_n10[:10])  # compile outside the timing
     pts, deps = benchmark(exact2d_batch, sets_n10)
     assert np.all(deps >= 4)
+
+
+@pytest.fixture(scope="module")
+def sets3_n10():
+    return np.random.default_rng(2).normal(size=(2_000, 10, 3))
+
+
+@pytest.mark.parametrize("verify", [False, True], ids=["region-depth", "verified"])
+def test_bench_exact3d_n10(benchmark, sets3_n10, verify):
+    """Batched exact 3-D kernel, n = 10, 2,000 Gaussian sets per call (sets/s = 2,000 / mean
+    time); ``verified`` adds the independent depth3d_one confirmation of every point."""
+    exact3d_batch(sets3_n10[:10], verify=verify)  # compile outside the timing
+    pts, deps = benchmark(exact3d_batch, sets3_n10, verify=verify)
+    assert np.all(deps >= 3)
 
 
 @pytest.fixture(scope="module")
