@@ -99,6 +99,7 @@ def test_l6_refuted_for_large_sensitivity_and_consistent_at_the_papers_parameter
     big = dict(paper_case, ell=10.0)
     v, _ = c.check(big, 0.5)
     assert v.status == "refuted" and v.evidence.estimate["exact δ(ε)"] > 1e-3
+    assert v.margin < 0 and v.evidence.estimate["δ(ε)/δ(h)"] > 100
 
 
 def test_t3_hausdorff_on_the_papers_3d_example():
@@ -147,7 +148,7 @@ def test_report_roundtrip_markdown_and_replay(tmp_path):
 
 def test_replay_detects_changed_evidence(tmp_path):
     rep = load_report(_report(tmp_path))
-    rep["verdict"]["evidence"]["margin"] = rep["verdict"]["evidence"]["margin"] + 1e-12
+    rep["verdict"]["evidence"]["margin"] = rep["verdict"]["evidence"]["margin"] + 1e-9
     res = replay(rep)
     assert not res["reproduced"] and any("margin" in d for d in res["differences"])
 

@@ -62,7 +62,7 @@ def test_replay_of_a_tampered_report_exits_1(tmp_path, capsys):
     )
     rep_path = out / "reports" / "L6.json"
     rep = json.loads(rep_path.read_text())
-    rep["verdict"]["evidence"]["estimate"]["exact δ(ε)"] *= 1.0000001
+    rep["verdict"]["evidence"]["estimate"]["exact δ(ε)"] *= 1.0 + 1e-9
     bad = tmp_path / "tampered.json"
     bad.write_text(json.dumps(rep))
     code, stdout, _ = _run(capsys, "replay", str(bad))

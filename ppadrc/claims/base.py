@@ -145,6 +145,8 @@ class Claim:
     reading: str = ""  # how the statement is checked (finite horizon, which t, ...)
     hypotheses: tuple[Hypothesis, ...] = ()
     monte_carlo: bool = True
+    #: cheap claims get this many times the profile's search examples
+    search_multiplier: int = 1
 
     # -- to implement -------------------------------------------------------------------------
     def check_hypotheses(self, case: dict[str, Any]) -> list[HypothesisResult]:

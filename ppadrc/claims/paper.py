@@ -286,6 +286,7 @@ class L1(_ScenarioClaim):
 
 
 class L2(Claim):
+    search_multiplier = 5
     id = "L2"
     number = "Lemma 2"
     label = "lm:multi_chebyshev"
@@ -537,6 +538,7 @@ class L5(_ScenarioClaim):
 
 
 class T3Hausdorff(Claim):
+    search_multiplier = 5
     id = "T3-hausdorff"
     number = "Theorem 3"
     label = "th:distance"
@@ -678,6 +680,7 @@ def gaussian_delta(eps: float, mu: float) -> float:
 
 
 class L6(Claim):
+    search_multiplier = 20
     id = "L6"
     number = "Lemma 6"
     label = "(unlabelled, Section V-B)"
@@ -725,11 +728,11 @@ class L6(Claim):
     def confirm(self, case, params, alpha):
         mu, eps, de, dl = self._values(case)
         return Evidence(
-            {"exact δ(ε)": de},
-            {"exact δ(ε)": de},
-            {"δ(h)": dl},
-            dl * (1 + 1e-6) - de,
-            "exact Gaussian privacy profile (log-space)",
+            {"exact δ(ε)": de, "δ(ε)/δ(h)": de / dl},
+            {"δ(ε)/δ(h)": de / dl},
+            {"δ(ε)/δ(h) <=": 1.0},
+            1 + 1e-6 - de / dl,
+            "exact Gaussian privacy profile (log-space); margin relative to δ(h)",
             0.0,
             1,
             {"mu": mu, "epsilon": eps, "ratio": de / dl},

@@ -119,8 +119,8 @@ def to_markdown(report: dict[str, Any]) -> str:
             f"{len(sc['initial_states'])}, |F| = {sc['faulty']['count']} "
             f"({sc['faulty']['strategy']['kind']}), graph `{sc['graph']['kind']}`, "
             f"λ = {sc['noise']['scale']}, υ = {sc['noise']['decay']}, T = {sc['iterations']}",
-            f"- exploration: seed {case['seed']}, {case['runs_explore']} runs; confirmation: "
-            f"seed {case['confirm_seed']}, {case['runs_confirm']} runs",
+            f"- exploration: seed {case.get('seed')}, {case.get('runs_explore')} runs; "
+            f"confirmation: seed {case.get('confirm_seed')}, {case.get('runs_confirm')} runs",
         ]
     lines += [
         "",

@@ -270,7 +270,8 @@ def _verify_one(
     else:
         cands = _candidates(claim, profile, seed, fresh, stored_dir, idx)
         db = (out_dir or Path(".")) / ".hypothesis-verify"
-        best = _search(claim, cands, p["examples"], seed + idx, fresh, db, profile)
+        n_ex = p["examples"] * getattr(claim, "search_multiplier", 1)
+        best = _search(claim, cands, n_ex, seed + idx, fresh, db, profile)
         tried = best["tried"]
         if best["case"] is None:
             case, params = {}, {}
