@@ -121,20 +121,64 @@ def test_det_signs_exact_on_tiny_entries(data):
 # depth
 # ----------------------------------------------------------------------------------------------
 
-# 5 points at 2**-600 beside 4 points near 1: the old predicates underflowed here
-_RNG_SET = np.vstack(
-    [
-        np.array([[0.3, -1.2], [1.1, 0.4], [-0.7, 0.9], [0.2, 0.25], [-1.3, -0.6]]) * T,
-        np.array([[0.9, 1.1], [-1.0, 0.8], [1.2, -0.9], [-0.8, -1.1]]),
-    ]
-)
+
+def _hexset(rows):
+    return np.array([[float.fromhex(c) for c in r] for r in rows])
 
 
 def test_depth2d_one_mixed_magnitudes_explicit():
-    for q in list(_RNG_SET) + [np.zeros(2), _RNG_SET[:5].mean(axis=0)]:
-        ref = depth_2d_oracle(_RNG_SET, q)
-        assert depth2d_one(_RNG_SET, q[0], q[1]) == ref
-        assert halfspace_depth(_RNG_SET, q)[0] == ref
+    """5 Gaussian points scaled by 2**-600 beside 4 at scale 1: the old predicates underflowed
+    (depth 3 reported for a point of depth 1)."""
+    rng = np.random.default_rng(0)
+    pts = np.vstack([rng.normal(size=(5, 2)) * T, rng.normal(size=(4, 2))])
+    for q in list(pts) + [np.zeros(2), pts[:5].mean(axis=0)]:
+        ref = depth_2d_oracle(pts, q)
+        assert depth2d_one(pts, q[0], q[1]) == ref
+        assert halfspace_depth(pts, q)[0] == ref
+
+
+# found at 0976685: centerpoint_batch(..., "exact2d") raised a bare ZeroDivisionError
+_ZDE_2D = [
+    ["0x1.0000000000000p+0", "0x1.8000000000000p+1"],
+    ["-0x1.0000000000000p-300", "-0x1.0000000000000p-300"],
+    ["0x0.0p+0", "0x0.0p+0"],
+    ["0x1.8000000000000p+1", "-0x1.0000000000000p+1"],
+    ["-0x1.0000000000000p+400", "-0x1.0000000000000p+401"],
+    ["0x1.0000000000000p+1", "0x0.0p+0"],
+    ["-0x1.8000000000000p+1", "-0x1.0000000000000p+1"],
+]
+# found at 0976685: the 3-D kernel reported depth 3 >= k = 3 (violation 0) for a point of
+# exact depth 2
+_LOW_3D = [
+    ["0x1.8000000000000p-599", "0x1.0000000000000p-599", "0x1.0000000000000p-599"],
+    ["0x1.8000000000000p-599", "-0x1.0000000000000p-600", "0x0.0p+0"],
+    ["0x1.0000000000000p-599", "0x1.0000000000000p-600", "0x0.0p+0"],
+    ["-0x1.0000000000000p+401", "-0x1.0000000000000p+400", "-0x1.0000000000000p+400"],
+    ["0x0.0p+0", "0x1.0000000000000p-600", "-0x1.8000000000000p-599"],
+    ["0x1.8000000000000p+1", "0x1.8000000000000p+1", "-0x1.0000000000000p+0"],
+    ["0x1.0000000000000p+401", "0x1.8000000000000p+401", "-0x1.0000000000000p+401"],
+    ["-0x1.0000000000000p+1", "0x1.0000000000000p+0", "-0x1.8000000000000p+1"],
+    ["0x1.8000000000000p-599", "0x1.0000000000000p-599", "0x1.0000000000000p-599"],
+    ["0x1.8000000000000p-599", "-0x1.0000000000000p-600", "0x0.0p+0"],
+]
+
+
+def test_exact2d_former_zero_division_set():
+    pts = _hexset(_ZDE_2D)
+    g = -(-len(pts) // 3)
+    try:
+        p, dep = centerpoint_batch(pts[None], "exact2d")
+    except DegenerateInputError:
+        p = None
+    if p is not None:
+        _check_point(pts, p[0], dep[0], g)
+    check_kernel_bound(pts, *run_kernel_2d(pts))
+
+
+def test_kernel_3d_former_depth_below_k_set():
+    pts = _hexset(_LOW_3D)
+    out, dep, k, viol, cert, e = run_kernel_3d(pts)
+    check_kernel_bound(pts, out, dep, k, viol, cert, e)
 
 
 @given(st.data())
@@ -351,3 +395,46 @@ def test_certify_vertex_is_in_the_region():
         assert v is not None and depth_3d_oracle(x, v) >= 2
     for a, b in itertools.combinations(range(4), 2):
         assert region_vertex(sq[[a, b]], 1, sq[0]) is None  # too few points for a full set
+
+
+@given(st.data())
+def test_region_depth_tables_mixed_magnitudes(data):
+    """The exact hyperplane tables behind every depth-region computation keep every plane of the
+    characterisation, also when float normals of tiny clusters would underflow: the region depth
+    read off them equals the oracle, and the 3-D kernel's table equals the LP median's."""
+    from ppadrc.geometry._regions import _hyperplanes, _region_depth
+    from ppadrc.geometry.exact import _affine_basis
+    from ppadrc.geometry.exact3d import _frame_zoom, _rows3
+
+    d = data.draw(st.sampled_from([2, 3]))
+    pts = data.draw(point_sets(d=d, n_min=d + 1, n_max=9, kind="mixed_magnitude"))
+    (P,), _ = scale_exact(pts)
+    if _affine_basis(P)[1] < d:
+        return  # the characterisation needs a full-dimensional set
+    idx, _, _, pos, neg = _hyperplanes(P, *PERMS[d], *PERMS[3])
+    Q = np.vstack([P, data.draw(queries_for(P))])
+    got = _region_depth(P, idx, pos, neg, Q, *PERMS[d])
+    assert [int(g) for g in got] == [depth_oracle(P, q) for q in Q]
+    if d == 3:
+        m = len(P)
+        ntri = m * (m - 1) * (m - 2) // 6
+        tri = np.empty((ntri, 3), dtype=np.int64)
+        tp = np.empty(ntri, dtype=np.int64)
+        tn = np.empty(ntri, dtype=np.int64)
+        cpt, span = _frame_zoom(P, (m + 3) // 4)
+        R = 6 + 2 * ntri
+        nt = _rows3(
+            P,
+            cpt,
+            1.0,
+            np.empty((R, 3)),
+            np.empty(R),
+            np.empty(R, dtype=np.int64),
+            tri,
+            tp,
+            tn,
+            *PERMS[3],
+        )
+        table = {tuple(map(int, tri[t])): (int(tp[t]), int(tn[t])) for t in range(nt)}
+        ref = {tuple(map(int, r)): (int(a), int(b)) for r, a, b in zip(idx, pos, neg)}
+        assert table == ref

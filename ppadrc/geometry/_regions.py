@@ -50,15 +50,23 @@ def _side4(P, c, q, A, B, perms, psigns):
 
 @njit(cache=True)
 def _normal(P, d, c, out):
-    """Float normal n with n . w = det[P_c1 - P_c0; ...; w] (generalised cross product)."""
+    """Float normal n, a positive multiple of the vector with n . w = det[P_c1 - P_c0; ...; w]
+    (generalised cross product of the difference rows, each scaled by a power of two first so
+    that tiny clusters do not underflow)."""
     if d == 2:
         out[0] = -(P[c[1], 1] - P[c[0], 1])
         out[1] = P[c[1], 0] - P[c[0], 0]
         return
     V = np.empty((d - 1, d))
     for r in range(d - 1):
+        mx = 0.0
         for j in range(d):
             V[r, j] = P[c[r + 1], j] - P[c[0], j]
+            mx = max(mx, abs(V[r, j]))
+        if mx > 0.0:  # each row scaled by a power of two: same direction, no underflow
+            ex = math.frexp(mx)[1]
+            for j in range(d):
+                V[r, j] = math.ldexp(V[r, j], -ex)
     if d == 3:
         out[0] = V[0, 1] * V[1, 2] - V[0, 2] * V[1, 1]
         out[1] = V[0, 2] * V[1, 0] - V[0, 0] * V[1, 2]
@@ -152,7 +160,9 @@ def _hyperplanes(P, perms, psigns, perms3, psigns3):
 
     Returns (idx (H, d), unit normals (H, d), offsets (H,), pos (H,), neg (H,)): the plane is
     {x : normal . x = offset}; pos / neg count the points strictly on the +normal / -normal side.
-    Subsets whose points are affinely dependent are skipped (exact test).
+    Subsets whose points are affinely dependent are skipped (exact test). A normal that is 0
+    (float cancellation for nearly dependent points) marks a row the LPs must skip; the counts
+    are exact either way.
     ``perms3, psigns3`` are the 3 x 3 tables of ``PERMS[3]`` (used for d = 4).
     """
     n, d = P.shape
@@ -218,21 +228,29 @@ def _hyperplanes(P, perms, psigns, perms3, psigns3):
             elif s < 0:
                 q_ += 1
         if p + q_ > 0:
+            # every such hyperplane enters the table (the region depth needs all of them); a
+            # float normal that vanished (nearly dependent points) is stored as 0 and such
+            # rows are left out of the LPs
             _normal(P, d, c, nv)
-            nn = 0.0
+            mx = 0.0
             for j in range(d):
-                nn += nv[j] * nv[j]
-            nn = math.sqrt(nn)
-            if nn > 0.0:
-                o = 0.0
+                mx = max(mx, abs(nv[j]))
+            nn = 0.0
+            if mx > 0.0 and np.isfinite(mx):
+                ex = math.frexp(mx)[1]
                 for j in range(d):
-                    nrm[h, j] = nv[j] / nn
-                    o += nrm[h, j] * P[c[0], j]
-                    idx[h, j] = c[j]
-                off[h] = o
-                pos[h] = p
-                neg[h] = q_
-                h += 1
+                    nv[j] = math.ldexp(nv[j], -ex)
+                    nn += nv[j] * nv[j]
+                nn = math.sqrt(nn)
+            o = 0.0
+            for j in range(d):
+                nrm[h, j] = nv[j] / nn if nn > 0.0 else 0.0
+                o += nrm[h, j] * P[c[0], j]
+                idx[h, j] = c[j]
+            off[h] = o
+            pos[h] = p
+            neg[h] = q_
+            h += 1
         i = d - 1
         while i >= 0 and c[i] == n - d + i:
             i -= 1

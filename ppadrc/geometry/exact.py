@@ -394,10 +394,11 @@ class _FullSolver:
         span = float(np.max(np.abs(P - self.c)))
         self.s = math.ldexp(1.0, -math.frexp(span)[1]) if span > 0 else 1.0
         off_u = (off - nrm @ self.c) * self.s
-        A = np.vstack([-nrm, nrm])
-        b = np.concatenate([-off_u, off_u])
-        cnt = np.concatenate([neg, pos])
-        hid = np.concatenate([np.arange(self.nhyp), np.arange(self.nhyp)])
+        good = np.concatenate([np.any(nrm != 0.0, axis=1)] * 2)  # float normal available
+        A = np.vstack([-nrm, nrm])[good]
+        b = np.concatenate([-off_u, off_u])[good]
+        cnt = np.concatenate([neg, pos])[good]
+        hid = np.concatenate([np.arange(self.nhyp), np.arange(self.nhyp)])[good]
         # drop repeated rows (the same hyperplane through several d-subsets of coplanar points)
         key = np.round(np.hstack([A, b[:, None]]) * 1e12).astype(np.int64)
         order = np.lexsort(key.T[::-1])

@@ -251,40 +251,52 @@ def _rows3(P, cpt, s, A, beta, cnt, tri, tpos, tneg, perms, psigns):
                     b, u1, u2 = j, l, i
                 if dist[l] < dist[b]:
                     b, u1, u2 = l, i, j
+                # difference rows scaled by powers of two (same directions, no underflow of
+                # the products for tiny clusters)
                 ux = P[u1, 0] - P[b, 0]
                 uy = P[u1, 1] - P[b, 1]
                 uz = P[u1, 2] - P[b, 2]
                 vx = P[u2, 0] - P[b, 0]
                 vy = P[u2, 1] - P[b, 1]
                 vz = P[u2, 2] - P[b, 2]
+                eu = math.frexp(max(abs(ux), abs(uy), abs(uz)))[1]
+                ev = math.frexp(max(abs(vx), abs(vy), abs(vz)))[1]
+                ux, uy, uz = math.ldexp(ux, -eu), math.ldexp(uy, -eu), math.ldexp(uz, -eu)
+                vx, vy, vz = math.ldexp(vx, -ev), math.ldexp(vy, -ev), math.ldexp(vz, -ev)
                 nx = uy * vz - uz * vy
                 ny = uz * vx - ux * vz
                 nz = ux * vy - uy * vx
                 mx = max(abs(nx), abs(ny), abs(nz))
-                if mx == 0.0:
-                    continue
-                # normalise without under/overflow (tiny clusters: products of tiny differences)
-                ex = math.frexp(mx)[1]
-                nx = math.ldexp(nx, -ex)
-                ny = math.ldexp(ny, -ex)
-                nz = math.ldexp(nz, -ex)
-                nn = math.sqrt(nx * nx + ny * ny + nz * nz)
-                nx /= nn
-                ny /= nn
-                nz /= nn
-                b0 = nx * (P[b, 0] - cpt[0]) + ny * (P[b, 1] - cpt[1]) + nz * (P[b, 2] - cpt[2])
-                b0 *= s
                 r = 6 + 2 * nt
+                if mx > 0.0:
+                    ex = math.frexp(mx)[1]
+                    nx = math.ldexp(nx, -ex)
+                    ny = math.ldexp(ny, -ex)
+                    nz = math.ldexp(nz, -ex)
+                    nn = math.sqrt(nx * nx + ny * ny + nz * nz)
+                    nx /= nn
+                    ny /= nn
+                    nz /= nn
+                    b0 = nx * (P[b, 0] - cpt[0]) + ny * (P[b, 1] - cpt[1]) + nz * (P[b, 2] - cpt[2])
+                    b0 *= s
+                    cneg = neg
+                    cpos = pos
+                else:
+                    # the float normal cancelled (nearly collinear triple): the plane stays in
+                    # the exact table (region depth) but its rows never enter an LP
+                    b0 = 0.0
+                    cneg = m + 1
+                    cpos = m + 1
                 A[r, 0] = -nx
                 A[r, 1] = -ny
                 A[r, 2] = -nz
                 beta[r] = -b0
-                cnt[r] = neg
+                cnt[r] = cneg
                 A[r + 1, 0] = nx
                 A[r + 1, 1] = ny
                 A[r + 1, 2] = nz
                 beta[r + 1] = b0
-                cnt[r + 1] = pos
+                cnt[r + 1] = cpos
                 tri[nt, 0] = i
                 tri[nt, 1] = j
                 tri[nt, 2] = l
