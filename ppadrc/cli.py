@@ -153,10 +153,16 @@ def build_parser() -> argparse.ArgumentParser:
     m.set_defaults(func=_cmd_simulate)
 
     from .claims.cli import add_parsers as add_claims_parsers
+    from .figures.cli import add_parser as add_figures_parser
     from .privacy.cli import add_parser as add_privacy_parser
+    from .proofs.cli import add_parser as add_proofs_parser
+    from .sweep.cli import add_parser as add_sweep_parser
 
     add_claims_parsers(sub)
+    add_proofs_parser(sub)
     add_privacy_parser(sub)
+    add_figures_parser(sub)
+    add_sweep_parser(sub)
     return p
 
 
