@@ -16,10 +16,17 @@ def claims() -> dict[str, Claim]:
 
 
 def get_claim(claim_id: str) -> Claim:
+    """A claim by id; proof-step and number checks (``step/…``, ``number/…``, see
+    ``ppadrc.proofs``) are found too, so ``ppadrc replay`` works on their reports."""
     table = claims()
-    if claim_id not in table:
-        raise ParameterError("claims", f"unknown claim id {claim_id!r}; known: {list(table)}")
-    return table[claim_id]
+    if claim_id in table:
+        return table[claim_id]
+    if claim_id.startswith(("step/", "number/")):
+        from ..proofs.registry import steps
+
+        if claim_id in steps():
+            return steps()[claim_id]
+    raise ParameterError("claims", f"unknown claim id {claim_id!r}; known: {list(table)}")
 
 
 def select(ids: str | None) -> list[Claim]:
