@@ -72,14 +72,23 @@ def scenario_cases(
     partial_noise: bool | None = None,
     max_normal: int = 6,
     max_faulty: int = 2,
+    deterministic: bool = False,
 ):
     """Scenario cases from :func:`ppadrc.testing.strategies.scenarios` (paper's reading, with
-    noise)."""
+    noise). ``deterministic``: the noise is the only randomness (fixed graphs, deterministic
+    faulty strategies, constant step size γ_i(t) = γ_l) — the setting in which the proofs treat
+    M(t) as given."""
     from ..testing.strategies import scenarios
 
     p = RUNS[profile]
     T = max_iterations if max_iterations is not None else p["T"]
     dims = st.just(d) if d is not None else st.sampled_from([2, 2, 2, 3])
+    extra: dict[str, Any] = {}
+    if deterministic:
+        extra = {
+            "graph_kinds": ("complete", "explicit"),
+            "fault_kinds": ("fixed", "equivocate", "adaptive_target", "adaptive_outward"),
+        }
 
     def build(dd):
         return scenarios(
@@ -90,11 +99,18 @@ def scenario_cases(
             max_normal=max(max_normal, 7) if dd >= 3 else max_normal,
             max_faulty=max_faulty,
             partial_noise=partial_noise,
+            **extra,
         )
+
+    def fix(data):
+        if deterministic:
+            gl = data["step_size"]["gamma_l"]
+            data["step_size"] = {"kind": "constant", "value": gl, "gamma_l": gl, "gamma_m": gl}
+        return data
 
     return st.builds(
         lambda sc, s1, s2: scenario_case(
-            sc.to_json(),
+            fix(sc.to_json()),
             seed=s1,
             confirm_seed=s2,
             runs_explore=p["explore"],

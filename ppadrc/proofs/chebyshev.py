@@ -269,7 +269,7 @@ def check_volume(cov: np.ndarray, chi: float, samples: int, seed: int) -> Eviden
     box = float(np.prod(2 * half))
     lo = clopper_pearson_lower(k, samples, 5e-7) * box
     hi = clopper_pearson_upper(k, samples, 5e-7) * box
-    margin = min(paper - lo, hi - paper)
+    margin = min(paper - lo, hi - paper) + 1e-12 * paper  # rounding of the box volume
     return exact_evidence(
         {"Monte Carlo volume": k / samples * box, "interval": [lo, hi]},
         {"V_d (|Sigma| chi)^{d/2}": paper},

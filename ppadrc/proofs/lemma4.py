@@ -77,6 +77,44 @@ def check_var_equality(b_upper: np.ndarray, target: float) -> Evidence:
     )
 
 
+def check_lk(x: np.ndarray, lo: float, hi: float, side: str, alpha: float) -> Evidence:
+    """l_k >= 0, i.e. E[ξ_k] ∈ [min_k, max_k]: on the side fixed on exploration runs, refuted
+    iff the one-sided Student t bound of E[ξ_k] lies beyond min_k (upper bound < min_k) or
+    max_k (lower bound > max_k)."""
+    m, _, lcb, ucb = mean_bounds(x, alpha)
+    margin = ucb - lo if side == "min" else hi - lcb
+    return Evidence(
+        estimate={"E[xi_k]": m, "l_k": min(m - lo, hi - m)},
+        bound={"upper" if side == "min" else "lower": ucb if side == "min" else lcb},
+        claimed={"[min_k, max_k]": [lo, hi]},
+        margin=margin,
+        method="one-sided Student t bound of E[ξ_k] on the side fixed on exploration runs",
+        alpha=alpha,
+        n=int(np.size(x)),
+        details={"side": side},
+    )
+
+
+def check_chebyshev_centre(x: np.ndarray, c0: np.ndarray, c: float, alpha: float) -> Evidence:
+    """P{|ξ_k − c0| <= c} >= 1 − var(ξ_k)/c² (per-run centres ``c0``): refuted iff the
+    Clopper-Pearson upper bound (α/2) of the probability is below 1 − (upper bound (α/2) of
+    var(ξ_k))/c²."""
+    hits = int(np.count_nonzero(np.abs(x - c0) <= c))
+    ucb = clopper_pearson_upper(hits, x.size, alpha / 2)
+    v, vhi = variance_upper_bound(x, alpha / 2)
+    claimed = 1 - vhi / (c * c)
+    return Evidence(
+        estimate={"P": hits / x.size, "var(xi_k)": v, "E[xi_k - centre]": float(np.mean(x - c0))},
+        bound={"upper P": ucb, "upper var": vhi},
+        claimed={"1 - var/c^2": claimed},
+        margin=ucb - claimed,
+        method="Clopper-Pearson upper bound and variance upper bound, α/2 each",
+        alpha=alpha,
+        n=int(x.size),
+        details={"c": c},
+    )
+
+
 # ------------------------------------------------------------------------------------------
 # the steps
 # ------------------------------------------------------------------------------------------
@@ -212,19 +250,9 @@ class L5LK(MCScenarioStep):
         x0 = scenario_of(case).initial_states
         k, side = int(params["k"]), params["side"]
         x = np.array([r["xi"][k] for r in s])
-        m, se, lcb, ucb = mean_bounds(x, alpha)
-        lo, hi = float(x0[:, k].min()), float(x0[:, k].max())
-        margin = ucb - lo if side == "min" else hi - lcb
-        return Evidence(
-            estimate={"E[xi_k]": m, "l_k": min(m - lo, hi - m)},
-            bound={"upper" if side == "min" else "lower": ucb if side == "min" else lcb},
-            claimed={"[min_k, max_k]": [lo, hi]},
-            margin=margin,
-            method="one-sided Student t bound of E[ξ_k] on the side fixed on exploration runs",
-            alpha=alpha,
-            n=int(x.size),
-            details={"k": k, "side": side},
-        )
+        ev = check_lk(x, float(x0[:, k].min()), float(x0[:, k].max()), side, alpha)
+        ev.details["k"] = k
+        return ev
 
 
 def _c_grid(sb: float, l_k: float) -> list[float]:
@@ -273,21 +301,9 @@ class L5Chebyshev(MCScenarioStep):
         k, c = int(params["k"]), float(params["c"])
         x = np.array([r["xi"][k] for r in s])
         c0 = np.array([r["psi"] @ sc.initial_states[:, k] for r in s])
-        hits = int(np.count_nonzero(np.abs(x - c0) <= c))
-        ucb = clopper_pearson_upper(hits, x.size, alpha / 2)
-        v, vhi = variance_upper_bound(x, alpha / 2)
-        claimed = 1 - vhi / (c * c)
-        bias = float(np.mean(x - c0))
-        return Evidence(
-            estimate={"P": hits / x.size, "var(xi_k)": v, "E[xi_k - psi x0^k]": bias},
-            bound={"upper P": ucb, "upper var": vhi},
-            claimed={"1 - var/c^2": claimed},
-            margin=ucb - claimed,
-            method="Clopper-Pearson upper bound and variance upper bound, α/2 each",
-            alpha=alpha,
-            n=int(x.size),
-            details={**params},
-        )
+        ev = check_chebyshev_centre(x, c0, c, alpha)
+        ev.details.update(params)
+        return ev
 
 
 STEPS = (L4Mean, L4VarFirst, L4VarEquality, L5LK, L5Chebyshev)

@@ -127,9 +127,10 @@ def _qp_problem(m: int, d: int):
 
 
 def lp_weights(Y: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, float, bool]:
-    """(a, τ*, feasible): the LP (cvxpy, CLARABEL) max_a min_j a_j s.t. Σ a_j y_j = s, Σ a_j = 1,
-    in coordinates centred and scaled to the set; polished. Infeasible (s outside conv(Y) beyond
-    the solver's tolerance): the nearest convex combination (QP), τ* = -inf."""
+    """(a, τ*, feasible): the LP (cvxpy, CLARABEL) max_a min_j a_j s.t. Σ a_j y_j = s, Σ a_j = 1
+    (a_j >= τ; τ may be negative), in coordinates centred and scaled to the set; polished.
+    τ* < −1e-9 or no solution (s outside conv(Y) beyond that tolerance): the nearest convex
+    combination (QP), τ* = −inf, feasible False."""
     import cvxpy as cp
 
     Y = np.asarray(Y, dtype=np.float64)
@@ -141,6 +142,8 @@ def lp_weights(Y: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, float, bool]:
     try:
         prob.solve(solver=cp.CLARABEL)
         ok = prob.status in ("optimal", "optimal_inaccurate") and a.value is not None
+        # τ* < 0: no non-negative weights reproduce s (s outside conv(Y) beyond the tolerance)
+        ok = ok and float(tau.value) >= -1e-9
     except cp.error.SolverError:
         ok = False
     if ok:

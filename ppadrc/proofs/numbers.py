@@ -488,6 +488,8 @@ class PTheory(SimNumber):
         m = float(x[:, self.k].mean())
         l_ours = min(m - x0.min(), x0.max() - m)
         p_th_ours = 1 - sb2 / (max(l_ours, 0.0) + self.r) ** 2
+        admissible = self.r > need
+        agrees = lo > p_th_max
         return number_evidence(
             paper={"r": self.r, "claim": "P^Si > P^Th"},
             formula={
@@ -500,11 +502,17 @@ class PTheory(SimNumber):
                 "P^Th at our l_k": p_th_ours,
                 "our l_k": l_ours,
             },
-            verdict="agrees",
-            why=f"P^Th <= {p_th_max:.3g} < 0 at r = {self.r}: the comparison P^Si > P^Th holds "
-            f"trivially; r = {self.r} is far below the smallest admissible r_k (> {need:.3g} "
-            "with the paper's own μ(A)), so the experiment is outside Lemma 5's hypothesis",
-            margin=float(lo - max(p_th_max, 0.0)),
+            verdict="agrees" if agrees else "cannot be reproduced",
+            why=f"P^Th <= {p_th_max:.3g} at r = {self.r} for every l_k <= μ(A)/2; our P^Si "
+            f"lower bound {lo:.3g} {'exceeds' if agrees else 'does not exceed'} it"
+            + (
+                ""
+                if admissible
+                else f"; r = {self.r} is below the smallest admissible r_k (> {need:.3g} with the "
+                "paper's own μ(A)): the experiment is outside Lemma 5's hypothesis and P^Th is "
+                "vacuous there"
+            ),
+            margin=float(lo - p_th_max),
             method=f"Theorem 3's formula with the paper's λ, υ, μ(A); P^Si over {x.shape[0]} "
             "runs with a Clopper-Pearson interval",
             alpha=alpha,
@@ -512,7 +520,7 @@ class PTheory(SimNumber):
             hypotheses_of_result={
                 **_hyp(case),
                 "r_k > max{0, lambda/sqrt(1-upsilon^2) - l_k}": {
-                    "ok": False,
+                    "ok": bool(admissible),
                     "detail": f"r = {self.r} <= {need:.4g} <= λ/√(1-υ²) − l_k",
                 },
             },
@@ -847,11 +855,16 @@ class VICCoefficient(VICDist):
                 "exact D_alpha/alpha of our pair": ours,
                 "sup over pairs at this dist (nbar)": sup,
             },
-            verdict="disagrees",
-            why=f"the stated parameters give ρ = {r:.5g} and ρ·dist² = {coef:.4g}, not "
-            f"{case['coef']} (×{case['coef'] / coef:.2f}); {case['coef']} = ρ·(3·dist)² to 4 "
-            "digits. (As an upper bound 0.9374α is still valid, only 9× loose.)",
-            margin=coef - case["coef"],
+            verdict="agrees" if abs(coef - case["coef"]) <= 5e-5 else "disagrees",
+            why=f"the stated parameters give ρ = {r:.5g} and ρ·dist² = {coef:.4g}"
+            + (
+                f", the paper's {case['coef']} to its 4 digits"
+                if abs(coef - case["coef"]) <= 5e-5
+                else f", not {case['coef']} (×{case['coef'] / coef:.2f}); ρ·(3·dist)² = "
+                f"{r * (3 * case['dist']) ** 2:.4f}. As an upper bound {case['coef']}α is valid "
+                f"when larger than ρ·dist², only looser"
+            ),
+            margin=5e-5 - abs(coef - case["coef"]),
             method="Theorem 4's formula with the paper's parameters; our exact divergence of the "
             "preset pair from the proof's own coupling",
             hypotheses_of_result={"gamma_l > 1 - upsilon": {"ok": True, "detail": "0.4 > 0.25"}},
@@ -907,17 +920,24 @@ class VICD2(VICDist):
             paper=case["D2"],
             formula={"Theorem 4 bound 2 rho dist^2": bound, "sup over pairs (exact, nbar)": sup},
             simulation={"exact D_2 of our pair": ours},
-            verdict="disagrees",
-            why=f"{case['D2']} exceeds Theorem 4's own bound {bound:.4g} (and the largest exact "
-            f"D_2 of any pair at dist {case['dist']}, {sup:.4g}) by ×{case['D2'] / sup:.1f}: a "
-            "fitted estimate of a 10,000-dimensional density from 1,000 samples, not D_2 as "
-            "defined; compared with the mis-computed 1.8748 it looks consistent",
-            margin=bound - case["D2"],
+            verdict="disagrees" if case["D2"] > sup else "cannot be reproduced",
+            why=(
+                f"{case['D2']} exceeds Theorem 4's own bound {bound:.4g} and the largest exact "
+                f"D_2 of any pair at dist {case['dist']}, {sup:.4g} (×{case['D2'] / sup:.1f}): "
+                "a fitted estimate of a 10,000-dimensional density from 1,000 samples, not D_2 "
+                "as defined; against the mis-computed 1.8748 it looks consistent"
+                if case["D2"] > sup
+                else _cannot("the two initial configurations")
+                + f"; {case['D2']} is within the exact supremum {sup:.4g}"
+            ),
+            margin=sup - case["D2"],
             method="exact divergence from the proof's coupling (γ_i(t) = γ_l = 0.4 constant, "
             "noise on every dimension)",
             hypotheses_of_result={"Theorem 4": {"ok": True, "detail": "number/VI-C-setup"}},
             computed_as_defined="no: an estimate above the exact supremum cannot be Definition "
-            "8's D_α",
+            "8's D_α"
+            if case["D2"] > sup
+            else "cannot be checked without the states",
         )
 
 
@@ -980,7 +1000,8 @@ class ExampleDHBC(ExampleRange):
             vals[str(r)] = v
             worst = min(worst, 1e-9 - abs(v - r))
         tri = A[[0, 1, 2], :2]
-        area = 0.5 * abs(np.cross(tri[1] - tri[0], tri[2] - tri[0]))
+        u, w = tri[1] - tri[0], tri[2] - tri[0]
+        area = 0.5 * abs(u[0] * w[1] - u[1] * w[0])
         per = sum(np.linalg.norm(tri[i] - tri[(i + 1) % 3]) for i in range(3))
         inr = 2 * area / per
         return number_evidence(
@@ -992,7 +1013,7 @@ class ExampleDHBC(ExampleRange):
                 "inradius": inr,
             },
             simulation=vals,
-            verdict="disagrees",
+            verdict="agrees" if worst >= 0 else "disagrees",
             why=f"D_H(B, C) = min(r_3, {inr:.5f}): equal to r_3 only for r_3 <= {inr:.5f}",
             margin=worst,
             method="exact hull computations; the inradius of the shadow triangle in closed form",
@@ -1022,8 +1043,10 @@ class ExampleBound(ExampleRange):
             paper={"bound": "sqrt(3/2) mu(A) + r_3"},
             formula={"mu(A)": mu, "2 sqrt 2": 2 * math.sqrt(2)},
             simulation=out,
-            verdict="agrees",
-            why="the bound holds (loosely: D_H(A, C) <= μ(A)/2 here)",
+            verdict="agrees" if worst >= 0 else "disagrees",
+            why="the bound holds (loosely: D_H(A, C) <= μ(A)/2 here)"
+            if worst >= 0
+            else "the bound fails",
             margin=worst,
             method="exact hull computations",
         )

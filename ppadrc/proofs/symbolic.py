@@ -150,11 +150,11 @@ def frobenius_equality(n: int) -> Evidence:
     )
 
 
-def lagrange(d: int) -> Evidence:
+def lagrange(d: int, drop: bool = False) -> Evidence:
     """‖u‖²‖v‖² − (u·v)² = Σ_{i<j}(u_i v_j − u_j v_i)² (Lagrange's identity) ⇒ |u·v| <= ‖u‖‖v‖ ⇒
     (‖u‖ + ‖v‖)² − ‖u + v‖² = 2(‖u‖‖v‖ − u·v) >= 0: the triangle inequality of the metric, from
     which the directed Hausdorff triangle step follows (for x ∈ ∂A take y ∈ ∂B nearest, then
-    z ∈ ∂C nearest to y)."""
+    z ∈ ∂C nearest to y). ``drop`` omits one square (a planted failure)."""
     import sympy as sp
 
     u = sp.symbols(f"u0:{d}", real=True)
@@ -162,11 +162,8 @@ def lagrange(d: int) -> Evidence:
     nu = sum(a * a for a in u)
     nv = sum(b * b for b in v)
     uv = sum(a * b for a, b in zip(u, v))
-    lag = (
-        nu * nv
-        - uv**2
-        - sum((u[i] * v[j] - u[j] * v[i]) ** 2 for i in range(d) for j in range(i + 1, d))
-    )
+    pairs = [(i, j) for i in range(d) for j in range(i + 1, d)][int(drop) :]
+    lag = nu * nv - uv**2 - sum((u[i] * v[j] - u[j] * v[i]) ** 2 for i, j in pairs)
     tri = sp.expand(
         (sp.sqrt(nu) + sp.sqrt(nv)) ** 2
         - sum((a + b) ** 2 for a, b in zip(u, v))
@@ -205,17 +202,17 @@ def dist_expansion(d: int, kappa: int = 2) -> Evidence:
     return _counterexample(diff, syms, "dist(b,c)^2 - paper", values=vals, d=d, kappa=kappa)
 
 
-def trace_identity(d: int) -> Evidence:
+def trace_identity(d: int, claimed: int | None = None) -> Evidence:
     """E[(z − μ)ᵀΣ⁻¹(z − μ)] = tr(Σ⁻¹ E[(z − μ)(z − μ)ᵀ]) = tr(Σ⁻¹Σ) = d for a symbolic symmetric
     Σ (the identity behind Lemma 2 with Markov's inequality): cᵀAc = tr(A c cᵀ) and
-    tr(Σ⁻¹Σ) − d simplify to 0."""
+    tr(Σ⁻¹Σ) − d simplify to 0 (``claimed``: the value of E[D²] to check, default d)."""
     import sympy as sp
 
     S = sp.Matrix(d, d, lambda i, j: sp.Symbol(f"s{min(i, j)}{max(i, j)}"))
     cvec = sp.Matrix(d, 1, lambda i, j: sp.Symbol(f"c{i}"))
     A = sp.Matrix(d, d, lambda i, j: sp.Symbol(f"a{i}{j}"))
     e1 = sp.expand((cvec.T * A * cvec)[0] - (A * cvec * cvec.T).trace())
-    e2 = sp.simplify((S.inv() * S).trace() - d)
+    e2 = sp.simplify((S.inv() * S).trace() - (d if claimed is None else claimed))
     return _proved(sp.simplify(e1) + e2, "c^T A c - tr(A c c^T) + tr(S^-1 S) - d", d=d)
 
 
@@ -272,9 +269,10 @@ def completed_square(d: int) -> Evidence:
     return ev
 
 
-def geometric_sum() -> Evidence:
+def geometric_sum(power: int = 2) -> Evidence:
     """Σ_{h>=0} α n̄ (1 − γ)^{2h}/(2λ²υ^{2h}) = α n̄ υ²/(2λ²[υ² − (1 − γ)²]) when
-    (1 − γ)/υ < 1 (sympy's summation returns the closed form with its convergence condition)."""
+    (1 − γ)/υ < 1 (sympy's summation returns the closed form with its convergence condition).
+    ``power`` 1 plants υ, (1 − γ) in place of their squares in the target."""
     import sympy as sp
 
     a, nb, lam, ups, g = sp.symbols("alpha nbar lambda upsilon gamma_l", positive=True)
@@ -284,21 +282,22 @@ def geometric_sum() -> Evidence:
     closed = S.args[0][0] if isinstance(S, sp.Piecewise) else S
     cond = S.args[0][1] if isinstance(S, sp.Piecewise) else True
     total = a * nb / (2 * lam**2) * closed.subs(q, (1 - g) ** 2 / ups**2)
-    target = a * nb * ups**2 / (2 * lam**2 * (ups**2 - (1 - g) ** 2))
+    target = a * nb * ups**power / (2 * lam**2 * (ups**power - (1 - g) ** power))
     ev = _proved(sp.simplify(total - target), "sum - closed form")
     ev.details["convergence_condition"] = str(cond)
     return ev
 
 
-def rho_monotone() -> Evidence:
+def rho_monotone(sign: int = 1) -> Evidence:
     """ρ = nυ²/(2λ²[υ² − c²]), c = 1 − γ_l: ∂ρ/∂λ = −2ρ/λ and ∂ρ/∂υ = −n c² υ/(λ²[υ² − c²]²),
-    both < 0 for υ > c > 0 (identities simplified to 0)."""
+    both < 0 for υ > c > 0 (identities simplified to 0). ``sign`` −1 plants the opposite
+    signs."""
     import sympy as sp
 
     n, lam, ups, c = sp.symbols("n lambda upsilon c", positive=True)
     rho = n * ups**2 / (2 * lam**2 * (ups**2 - c**2))
-    e1 = sp.simplify(sp.diff(rho, lam) + 2 * rho / lam)
-    e2 = sp.simplify(sp.diff(rho, ups) + n * c**2 * ups / (lam**2 * (ups**2 - c**2) ** 2))
+    e1 = sp.simplify(sp.diff(rho, lam) + sign * 2 * rho / lam)
+    e2 = sp.simplify(sp.diff(rho, ups) + sign * n * c**2 * ups / (lam**2 * (ups**2 - c**2) ** 2))
     return _proved(e1 + e2, "drho/dlambda + 2rho/lambda + drho/dupsilon + n c^2 ups/(...)")
 
 

@@ -33,6 +33,8 @@ from .lemma1 import H_ALG, H_GRAPH, H_STEP, ScenarioStep
 
 #: weights below this (relative to 1) count as zero in support patterns (LP/solve accuracy)
 SUPPORT_TOL = 1e-12
+#: accuracy of the LP (CLARABEL) weights against its optimum τ*
+LP_TOL = 1e-8
 
 
 class MCScenarioStep(ScenarioStep):
@@ -105,7 +107,8 @@ def check_lower_bound(
 ) -> Evidence:
     """a_l = the smallest LP optimum τ*(t, i) (max-min weight) over the horizon, excluding
     rounding-level centerpoints; the bound β = min(1 − γ_m, γ_l a_l) must be > 0 and below every
-    non-zero entry of M(t). Margin: min(β, min non-zero entry − β + 1e-12); −1 when some
+    non-zero entry of M(t). Margin: min(β, min non-zero entry − β + LP_TOL) (the LP's
+    accuracy: its weights can sit 1e-10 below its τ*); −1 when some
     a_ij(t) = 0 is certified exactly (``certified_zero``: then a_l = 0 and the bound is not
     positive). Also a_l per quarter of the horizon (a uniform bound over all t is what the
     proof needs; a finite horizon only shows the trend)."""
@@ -129,7 +132,7 @@ def check_lower_bound(
         a_l = 0.0
     beta = min(1.0 - gamma_m, gamma_l * max(a_l, 0.0))
     e_min = min(entries)
-    margin = -1.0 if certified_zero else min(beta, e_min - beta + 1e-12)
+    margin = -1.0 if certified_zero else min(beta, e_min - beta + LP_TOL)
     return exact_evidence(
         {"a_l": a_l, "min nonzero entry of M": e_min, "a_l per quarter": quarters},
         {"min(1 - gamma_m, gamma_l a_l) > 0 and <= every nonzero entry": beta},

@@ -177,7 +177,9 @@ def check_exponent_identity(alpha, eta, delta, sign: int = -1) -> Any:
     )
 
 
-def check_exponent_integral(alpha: float, delta: float, sigma: float) -> Any:
+def check_exponent_integral(
+    alpha: float, delta: float, sigma: float, exponent_sign: float = 1.0
+) -> Any:
     """∫ G(x; σ²)^α G(x + Δ; σ²)^{1−α} dx = exp(α(α − 1)Δ²/(2σ²)) by adaptive quadrature
     (scipy.integrate.quad over the real line split at the shifted mean); the per-coordinate
     factor of eq. ``renyi_inter3``. Refuted iff the relative difference exceeds 1e-8 plus
@@ -189,10 +191,10 @@ def check_exponent_integral(alpha: float, delta: float, sigma: float) -> Any:
     def logg(x):
         return -0.5 * x * x / (s * s) - 0.5 * math.log(2 * math.pi * s * s)
 
-    closed = math.exp(a * (a - 1) * D * D / (2 * s * s))
+    log_closed = exponent_sign * a * (a - 1) * D * D / (2 * s * s)
 
-    def f(x):
-        return math.exp(a * logg(x) + (1 - a) * logg(x + D)) / closed
+    def f(x):  # the integrand divided by the closed form, in log space (no overflow)
+        return math.exp(a * logg(x) + (1 - a) * logg(x + D) - log_closed)
 
     c = -(1 - a) * D  # the Gaussian's centre after completing the square
     w = 40 * s
@@ -205,17 +207,18 @@ def check_exponent_integral(alpha: float, delta: float, sigma: float) -> Any:
         {"1": 1.0},
         tol - abs(ratio - 1.0),
         "scipy.integrate.quad on [c - 40σ, c + 40σ] (the tails beyond carry < e^-800)",
-        closed_form=closed,
+        log_closed_form=log_closed,
         renyi_per_coordinate=a * D * D / (2 * s * s),
         quad_error=e1 + e2,
     )
 
 
-def check_geometric_sum(lam, ups, gamma_l, nbar, n, alpha=2.0) -> Any:
+def check_geometric_sum(lam, ups, gamma_l, nbar, n, alpha=2.0, power: int = 2) -> Any:
     """Σ_{h>=0} α n̄ (1 − γ_l)^{2h}/(2λ²υ^{2h}) (the proof's bound, per unit dist²) against
     α n̄ υ²/(2λ²[υ² − (1 − γ_l)²]), and that this is <= αρ with ρ = nυ²/(2λ²[...]) (n >= n̄).
     Numerically: partial sums in double precision to h = H with the exact remainder
-    q^{H+1}/(1 − q), q = ((1 − γ_l)/υ)² < 1. Margin: 1e-12 − relative difference."""
+    q^{H+1}/(1 − q), q = ((1 − γ_l)/υ)² < 1. Margin: 1e-12 − relative difference. ``power``
+    1 plants the closed form with υ, (1 − γ_l) instead of their squares."""
     q = ((1 - gamma_l) / ups) ** 2
     c = alpha * nbar / (2 * lam * lam)
     H = 0
@@ -225,7 +228,7 @@ def check_geometric_sum(lam, ups, gamma_l, nbar, n, alpha=2.0) -> Any:
         term *= q
         H += 1
     S_inf = S + term / (1 - q)
-    closed = alpha * nbar * ups * ups / (2 * lam * lam * (ups * ups - (1 - gamma_l) ** 2))
+    closed = alpha * nbar * ups**power / (2 * lam * lam * (ups**power - (1 - gamma_l) ** power))
     rho = n * ups * ups / (2 * lam * lam * (ups * ups - (1 - gamma_l) ** 2))
     rel = abs(c * S_inf - closed) / closed
     margin = min(1e-12 - rel, alpha * rho - closed + 1e-15 * closed)
@@ -239,17 +242,20 @@ def check_geometric_sum(lam, ups, gamma_l, nbar, n, alpha=2.0) -> Any:
     )
 
 
-def check_condition(ups: float, gamma_l: float, H: int = 2000) -> Any:
+def check_condition(ups: float, gamma_l: float, H: int = 2000, claimed: bool | None = None) -> Any:
     """The sum Σ_h q^h, q = ((1 − γ_l)/υ)², is finite iff υ > 1 − γ_l: with the condition the
     partial sums stay below 1/(1 − q) (checked to h = H); without it every term is >= 1, the
     partial sums reach H + 1 and υ² − (1 − γ_l)² <= 0 (the ρ formula is then not a bound).
-    Margin: the gap by which the observed behaviour matches the condition (> 0), −1 if not."""
+    Margin: the gap by which the observed behaviour matches the condition (> 0), −1 if not.
+    ``claimed``: the convergence the check is told to expect (default: υ > 1 − γ_l; the
+    opposite is a planted failure)."""
     q = ((1 - gamma_l) / ups) ** 2
-    cond = ups > 1 - gamma_l
-    partial = np.cumsum(q ** np.arange(H + 1.0))
+    cond = ups > 1 - gamma_l if claimed is None else bool(claimed)
+    with np.errstate(over="ignore"):
+        partial = np.cumsum(q ** np.arange(H + 1.0))
     if cond:
-        limit = 1.0 / (1.0 - q)
-        ok = bool(np.all(partial <= limit * (1 + 1e-12)))
+        limit = 1.0 / (1.0 - q) if q < 1 else math.inf
+        ok = q < 1 and bool(np.all(partial <= limit * (1 + 1e-12)))
         margin = float(limit * (1 + 1e-12) - partial.max()) / limit if ok else -1.0
     else:
         ok = bool(partial[-1] >= H + 1 - 1e-9) and ups * ups - (1 - gamma_l) ** 2 <= 0

@@ -1,0 +1,31 @@
+"""Parametrisation of the number tests: one test per number, pinned where it disagrees."""
+
+from __future__ import annotations
+
+import pytest
+from _steps_helpers import pin_mark
+
+from ppadrc.proofs.assertions import stored_case, stored_path
+from ppadrc.proofs.registry import steps
+
+
+def number_params(prefix: str) -> list:
+    out = []
+    for sid, step in steps().items():
+        if step.kind != "number" or not sid.startswith(prefix):
+            continue
+        name = sid.replace("/", "_")
+        marks = [pin_mark(name)] if stored_path(name).exists() else []
+        out.append(pytest.param(sid, marks=marks, id=sid))
+    return out
+
+
+def case_for(sid: str) -> dict:
+    """The stored case where the number is pinned (it must equal today's default), else the
+    default case of the tiny profile."""
+    name = sid.replace("/", "_")
+    case = steps()[sid].default_case("tiny")
+    if stored_path(name).exists():
+        stored = stored_case(name)
+        assert stored == case, f"the pinned case of {sid} is stale: re-run ppadrc proofs --store"
+    return case

@@ -1,0 +1,90 @@
+"""Theorem 4's divergence computation: the completed square (step/T4-exponent-identity, false
+as printed: a sign; step/T4-exponent-sym), the Gaussian integral it leads to
+(step/T4-exponent-integral), the geometric sum (step/T4-geometric-sum, -sym) and the condition
+υ > 1 − γ_l (step/T4-condition), at random parameters."""
+
+from _steps_helpers import pinned
+from hypothesis import given
+
+from ppadrc.proofs.assertions import check_step
+from ppadrc.proofs.registry import get_step
+from ppadrc.proofs.symbolic import geometric_sum, rho_monotone
+from ppadrc.proofs.theorem4 import (
+    check_condition,
+    check_exponent_identity,
+    check_exponent_integral,
+    check_geometric_sum,
+)
+
+IDENT = get_step("step/T4-exponent-identity")
+IDENT_SYM = get_step("step/T4-exponent-sym")
+INTEGRAL = get_step("step/T4-exponent-integral")
+SUM = get_step("step/T4-geometric-sum")
+SUM_SYM = get_step("step/T4-geometric-sum-sym")
+COND = get_step("step/T4-condition")
+RHO = get_step("step/T4-rho-monotone-sym")
+
+
+@pinned("step_T4-exponent-identity")
+@given(case=IDENT.strategy())
+def test_t4_exponent_identity(case):
+    check_step(IDENT.id, case)
+
+
+@given(case=IDENT.strategy())
+def test_corrected_sign_holds(case):
+    assert check_exponent_identity(case["alpha"], case["eta"], case["delta"], +1).margin == 0
+
+
+def test_paper_sign_holds_only_when_orthogonal():
+    assert check_exponent_identity("2", ["1", "0"], ["0", "1"], -1).margin == 0
+    ev = check_exponent_identity("2", ["1", "0"], ["1", "0"], -1)
+    assert ev.margin < 0 and ev.details["difference"] == ev.details["predicted_difference"]
+
+
+@pinned("step_T4-exponent-sym")
+@given(case=IDENT_SYM.strategy())
+def test_t4_exponent_sym(case):
+    check_step(IDENT_SYM.id, case)
+
+
+@given(case=INTEGRAL.strategy())
+def test_t4_exponent_integral(case):
+    check_step(INTEGRAL.id, case)
+
+
+def test_integral_planted_closed_form_fails():
+    assert check_exponent_integral(2.0, 0.5, 1.0, exponent_sign=-1).margin < 0
+
+
+@given(case=SUM.strategy())
+def test_t4_geometric_sum(case):
+    check_step(SUM.id, case)
+
+
+def test_sum_planted_fails():
+    assert check_geometric_sum(2.0, 0.75, 0.4, 5, 6, power=1).margin < 0
+    assert check_geometric_sum(2.0, 0.75, 0.4, 6, 5).margin < 0  # n < n̄
+
+
+@given(case=SUM_SYM.strategy())
+def test_t4_geometric_sum_sym(case):
+    check_step(SUM_SYM.id, case)
+    assert geometric_sum(power=1).margin < 0
+
+
+@given(case=COND.strategy())
+def test_t4_condition(case):
+    check_step(COND.id, case)
+
+
+def test_condition_planted_fails():
+    assert check_condition(0.75, 0.4).margin > 0
+    assert check_condition(0.75, 0.4, claimed=False).margin < 0
+    assert check_condition(0.5, 0.2, claimed=True).margin < 0
+
+
+@given(case=RHO.strategy())
+def test_t4_rho_monotone_sym(case):
+    check_step(RHO.id, case)
+    assert rho_monotone(sign=-1).margin < 0
