@@ -33,7 +33,7 @@ from .._validate import as_point_batch
 from ..errors import DegenerateInputError, ParameterError
 from ._certify import _rational_or_box, norm_up, two_sum_err
 from ._predicates import PERMS, det_sign_sum2, orient2d
-from ._scaling import batch_exponents, unscale_point, upscale_bound
+from ._scaling import batch_exponents, scale_xy, unscale_point, upscale_bound
 from .depth import _depth2d_one, depth2d_one
 from .registry import CenterpointAlgorithm, register
 
@@ -342,7 +342,7 @@ def centerpoint2d_full(px, py, m, k, ws, idx, ang, half, nl, nr, cert):
 
 
 @njit(cache=True)
-def _batch_kernel(X, counts, scale_exp, out, depths, viol):
+def _batch_kernel(X, counts, out, depths, viol):
     b, nmax, _ = X.shape
     ws = np.empty((5, 4 + nmax * (nmax - 1)))
     nl = np.zeros((nmax, nmax), dtype=np.int64)
@@ -355,10 +355,7 @@ def _batch_kernel(X, counts, scale_exp, out, depths, viol):
     pt = np.empty(2)
     for s in range(b):
         m = counts[s]
-        e = scale_exp[s]
-        for q in range(m):
-            px[q] = math.ldexp(X[s, q, 0], -e)  # exact: ``batch_exponents`` checked it
-            py[q] = math.ldexp(X[s, q, 1], -e)
+        e, _ = scale_xy(X[s], m, px, py)  # exact: ``batch_exponents`` checked every set
         k = (m + 2) // 3
         qx, qy, dep, v = centerpoint2d_one(px, py, m, k, ws, idx, ang, half, nl, nr)
         pt[0] = qx
@@ -394,7 +391,8 @@ def exact2d_batch(point_sets, counts=None, *, strict: bool = True):
     out = np.empty((b, 2))
     depths = np.empty(b, dtype=np.int64)
     viol = np.empty(b)
-    _batch_kernel(X, counts, batch_exponents(X, counts), out, depths, viol)
+    batch_exponents(X, counts)  # the shared guard: raises for the sets it rejects
+    _batch_kernel(X, counts, out, depths, viol)
     if not strict:
         return out, depths, viol
     bad = np.flatnonzero(depths < (counts + 2) // 3)

@@ -453,7 +453,9 @@ def _exact3d_core(P, k, climb, verify, cpt, span, cert, centre):
     cf, cd, perms, psigns = _tables()
     m = P.shape[0]
     point = np.empty(3)
-    es = math.frexp(span)[1] if span > 0.0 else 0
+    # frame scale 2**-es; clamped so that far points stay finite in frame units (a cluster
+    # below 2**-900 of the data is then left to the exact fallbacks)
+    es = max(math.frexp(span)[1], -900) if span > 0.0 else 0
     s = math.ldexp(1.0, -es)
     ntri = m * (m - 1) * (m - 2) // 6
     R = 6 + 2 * ntri
@@ -485,9 +487,13 @@ def _exact3d_core(P, k, climb, verify, cpt, span, cert, centre):
             st = _cheb_simplex3(A, beta, active, nr, bas, sol, maxit)
             if st != 0 or sol[3] < -_FEAS_TOL:
                 break
+            finite = True
             for c in range(3):
                 zd[c] = math.ldexp(sol[c], es)  # u / s (exact unless it is subnormal)
                 z[c] = cpt[c] + zd[c]
+                finite = finite and np.isfinite(z[c]) and np.isfinite(zd[c])
+            if not finite:  # numerical failure of the simplex: no candidate
+                break
             if best < 0:
                 centre[:] = z
             e = _region_depth_one(P, tri, tpos, tneg, nt, z, Ab, Bb, perms, psigns)
