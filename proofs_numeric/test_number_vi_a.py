@@ -1,11 +1,15 @@
 """Section VI-A's numbers (the 2-D case): sample mean, variances of the noisy dimension, μ(A),
 D_H(A, C), the bound, P{ξ ∈ C} at r_2 = 0.3, the Mahalanobis probabilities and the set-up."""
 
+import numpy as np
 import pytest
 from _numbers_helpers import case_for, number_params
+from hypothesis import given
 
+from ppadrc.geometry.hull import boundary_hausdorff_distance, diameter, hull_C
 from ppadrc.proofs import numbers
 from ppadrc.proofs.assertions import check_step
+from ppadrc.proofs.theorem3 import hull_cases
 
 
 @pytest.mark.parametrize("sid", number_params("number/VI-A"))
@@ -50,3 +54,13 @@ def test_setup_can_fail():
 def test_t_eff():
     assert numbers.t_eff(2.0, 0.75) == 43
     assert 2.0 * 0.75**43 <= 1e-5 < 2.0 * 0.75**42
+
+
+@given(case=hull_cases())
+def test_the_ceiling_behind_the_dh_verdict(case):
+    """The reasoning of number/VI-*-DH-A-C: with a noise-free coordinate, D_H(A, C) (Definition
+    11) <= μ(A)/2, on generated (also degenerate) hulls."""
+    A = np.asarray(case["points"])
+    C = hull_C(A, case["noisy_dims"], case["r"])
+    ext = max(float(np.ptp(A, axis=0).max()), 1e-300)
+    assert boundary_hausdorff_distance(A, C) <= diameter(A) / 2 + 1e-9 * ext

@@ -35,3 +35,15 @@ def test_core_planted_fails():
     x = rng.normal(scale=0.1, size=400)
     assert check_var_first(x, np.full(400, 0.5), 0.01).margin > 0
     assert check_var_first(x, np.zeros(400), 0.01).margin < 0
+
+
+COUPLED = get_step("step/L4-var-first-coupled")
+
+
+@pinned("step_L4-var-first-coupled")
+@settings(max_examples=examples(0.05))
+@given(case=COUPLED.strategy("tiny"))
+def test_l4_var_first_coupled(case):
+    """The noise as the only randomness, still var(ξ_1) > 0 on the noise-free coordinate: the
+    centerpoint couples the coordinates."""
+    check_step(COUPLED.id, case)

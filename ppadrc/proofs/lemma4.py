@@ -28,6 +28,7 @@ from ..claims.stats import (
     variance_upper_bound,
 )
 from .base import exact_evidence
+from .cases import preset_case
 from .theorem1 import MCScenarioStep, confirm_mean_zero, explore_mean_zero, summaries
 
 
@@ -192,6 +193,24 @@ class L4VarFirst(MCScenarioStep):
         return ev
 
 
+class L4VarFirstCoupled(L4VarFirst):
+    id = "step/L4-var-first-coupled"
+    reading = L4VarFirst.reading + (
+        "; on paper-2d-partial with the noise as the only randomness (complete graph, faulty "
+        "agents at a fixed point, constant γ): the centerpoint couples the coordinates, so the "
+        "noise-free ξ_1 varies while the chain gives it variance 0"
+    )
+
+    def default_case(self, profile: str = "default"):
+        case = preset_case(self.default_preset, profile)
+        case["scenario"]["faulty"] = {
+            "count": 2,
+            "strategy": {"kind": "fixed", "point": [-0.5, 0.5]},
+        }
+        case["scenario"]["graph"] = {"kind": "complete"}
+        return case
+
+
 class L4VarEquality(MCScenarioStep):
     id = "step/L4-var-equality"
     number = "Lemma 4"
@@ -306,4 +325,4 @@ class L5Chebyshev(MCScenarioStep):
         return ev
 
 
-STEPS = (L4Mean, L4VarFirst, L4VarEquality, L5LK, L5Chebyshev)
+STEPS = (L4Mean, L4VarFirst, L4VarFirstCoupled, L4VarEquality, L5LK, L5Chebyshev)

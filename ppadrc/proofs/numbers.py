@@ -462,6 +462,11 @@ HULLS = _hull_rows(
 # ------------------------------------------------------------------------------------------
 
 
+#: the grid of r on which P{ξ ∈ C} and P^Th are reported (the paper's figure plots them
+#: against r without giving its range)
+R_GRID = (0.1, 0.3, 0.5, 1.0, 2.0, 3.0, 4.0, 6.0)
+
+
 class PTheory(SimNumber):
     """Theorem 3's P^Th at the paper's r (= 0.3) and the hypothesis r_k > λ/√(1-υ²) − l_k."""
 
@@ -490,6 +495,16 @@ class PTheory(SimNumber):
         p_th_ours = 1 - sb2 / (max(l_ours, 0.0) + self.r) ** 2
         admissible = self.r > need
         agrees = lo > p_th_max
+        grid = {}  # "the probabilities against r": P^Si and P^Th(our l_k) on a grid of r
+        for rr in R_GRID:
+            inside_r = hull_contains(hull_C(sc.initial_states, [self.k], [rr]), x)
+            kr = int(inside_r.sum())
+            grid[str(rr)] = {
+                "P^Si": kr / x.shape[0],
+                "P^Si lower": clopper_pearson_lower(kr, x.shape[0], alpha / (2 * len(R_GRID))),
+                "P^Th (our l_k)": 1 - sb2 / (max(l_ours, 0.0) + rr) ** 2,
+                "admissible (our l_k)": rr > math.sqrt(sb2) - l_ours,
+            }
         return number_evidence(
             paper={"r": self.r, "claim": "P^Si > P^Th"},
             formula={
@@ -501,6 +516,10 @@ class PTheory(SimNumber):
                 "interval": [lo, hi],
                 "P^Th at our l_k": p_th_ours,
                 "our l_k": l_ours,
+                "against r": grid,
+                "P^Si > P^Th on the whole grid": all(
+                    g["P^Si lower"] > g["P^Th (our l_k)"] for g in grid.values()
+                ),
             },
             verdict="agrees" if agrees else "cannot be reproduced",
             why=f"P^Th <= {p_th_max:.3g} at r = {self.r} for every l_k <= μ(A)/2; our P^Si "
@@ -746,7 +765,7 @@ class SetupVIB(Setup):
             "ok": 4 * nf + 1 <= nb - 1 + nf,
             "detail": f"|N_in| >= {4 * nf + 1}",
         }
-        out["depth-n/6 algorithm: n_f < |N_in|/6 needed for safety"] = {
+        out["depth-n/6 algorithm: n_f < |N_in|/6 (needed for safety) feasible"] = {
             "ok": True,
             "detail": f"needs |N_in| >= {6 * nf + 1}, i.e. >= {6 * nf} normal in-neighbours "
             "(the paper states only 'sufficient conditions ... guaranteed'; eq:neighbor's "
