@@ -174,3 +174,57 @@ def test_page_renders_in_headless_chromium(page, tmp_path):
     assert 'id="verdict-table"' in dom and 'id="numbers-table"' in dom
     assert 'id="proofs-table"' in dom
     assert dom.count("<tr>") >= 1 + len(verdicts["rows"])
+
+
+def test_proofs_v1_table_links_reports_and_lists_failures(tmp_path):
+    rep = tmp_path / "proofs" / "step_L1-weights.json"
+    rep.parent.mkdir()
+    rep.write_text("{}")
+    doc = {  # the shape `ppadrc proofs --json` prints (input fixture for the renderer)
+        "schema": "ppadrc.proofs/v1",
+        "rows": [
+            {
+                "id": "step/L1-weights",
+                "number": "Lemma 1",
+                "label": "ltv (proof)",
+                "kind": "step",
+                "status": "refuted",
+                "verdict": "FAILS",
+                "margin": -1.0,
+                "hypotheses": "ok",
+                "why": "",
+                "alpha": 0.0,
+                "report": str(rep),
+                "seconds": 1.5,
+            },
+            {
+                "id": "number/rho-VI-C",
+                "number": "Section VI-C",
+                "label": "rho",
+                "kind": "number",
+                "status": "consistent",
+                "verdict": "agrees",
+                "margin": 0.1,
+                "hypotheses": "ok",
+                "why": "",
+                "alpha": 0.0,
+                "report": None,
+                "seconds": 0.1,
+            },
+        ],
+    }
+    (tmp_path / "proofs.json").write_text(json.dumps(doc))
+    summary = build_report(
+        tmp_path / "page",
+        None,
+        verdicts=None,
+        proofs=tmp_path / "proofs.json",
+        counterexamples=None,
+    )
+    html = (tmp_path / "page" / "report.html").read_text()
+    table = re.search(r"<table id='proofs-table'>(.*?)</table>", html, re.S).group(1)
+    heads = re.findall(r"<th>([^<]*)</th>", table)
+    assert heads == ["id", "number", "label", "verdict", "margin", "hypotheses", "why", "report"]
+    assert "<a href='../proofs/step_L1-weights.json'>step_L1-weights.json</a>" in table
+    assert "<td class='refuted'>FAILS</td>" in table
+    assert summary["proofs"] == 2 and summary["counterexamples"] == [str(rep)]

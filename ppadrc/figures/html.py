@@ -100,11 +100,18 @@ def proof_rows(doc: Any) -> tuple[list[str], list[dict[str, Any]]]:
     if not isinstance(rows, list) or not all(isinstance(r, dict) for r in rows):
         raise ParameterError("proofs", "expected a JSON object with 'rows' (a list of objects)")
     cols: list[str] = []
-    for r in rows:
-        for k in r:
-            if k not in cols:
-                cols.append(k)
+    if isinstance(doc, dict) and doc.get("schema") == "ppadrc.proofs/v1":
+        cols = [c for c in PROOF_COLUMNS if any(c in r for r in rows)]
+    else:
+        for r in rows:
+            for k in r:
+                if k not in cols:
+                    cols.append(k)
     return cols, rows
+
+
+#: the columns of a ``ppadrc.proofs/v1`` table shown on the page (its ``report`` is linked)
+PROOF_COLUMNS = ("id", "number", "label", "verdict", "margin", "hypotheses", "why", "report")
 
 
 def counterexample_files(directory: str | Path | None) -> list[Path]:
@@ -120,6 +127,25 @@ def counterexample_files(directory: str | Path | None) -> list[Path]:
         if isinstance(doc, dict) and str(doc.get("schema", "")).startswith("ppadrc.report/"):
             out.append(p)
     return out
+
+
+def _is_report(c: str, v: Any) -> bool:
+    return c == "report" and isinstance(v, str) and v.endswith(".json")
+
+
+def _cell(r: dict[str, Any], c: str, base: Path) -> str:
+    v = r.get(c)
+    if _is_report(c, v):
+        return f"<td><a href='{_e(_rel(v, base))}'>{_e(Path(v).name)}</a></td>"
+    cls = f" class='{_e(r.get('status'))}'" if c == "verdict" and r.get("status") else ""
+    return f"<td{cls}>{_e(fmt(v, 4))}</td>"
+
+
+def _md_cell(r: dict[str, Any], c: str, base: Path) -> str:
+    v = r.get(c)
+    if _is_report(c, v):
+        return f"[{Path(v).name}]({_rel(v, base)})"
+    return fmt(v, 4).replace("|", "\\|").replace("\n", " ")
 
 
 # ------------------------------------------------------------------------------- page
@@ -146,6 +172,10 @@ def build_report(
         Path(r["report"])
         for r in (vrows or [])
         if r.get("verdict") == "refuted" and r.get("report")
+    ] + [
+        Path(r["report"])
+        for r in (prows or [])
+        if r.get("status") == "refuted" and isinstance(r.get("report"), str)
     ]
     figs = list((figures or {}).get("figures", []))
     stamp = time.strftime("%Y-%m-%d %H:%M:%S")
@@ -224,8 +254,8 @@ def build_report(
         )
         md += ["| " + " | ".join(pcols) + " |", "|" + "---|" * len(pcols)]
         for r in prows:
-            h.append("<tr>" + "".join(f"<td>{_e(fmt(r.get(c), 4))}</td>" for c in pcols) + "</tr>")
-            md.append("| " + " | ".join(fmt(r.get(c), 4) for c in pcols) + " |")
+            h.append("<tr>" + "".join(_cell(r, c, outp) for c in pcols) + "</tr>")
+            md.append("| " + " | ".join(_md_cell(r, c, outp) for c in pcols) + " |")
         h.append("</table>")
         md.append("")
 
