@@ -13,13 +13,14 @@ from oracles import (
 
 from ppadrc.errors import DegenerateInputError, ParameterError
 from ppadrc.geometry.depth import halfspace_depth
-from ppadrc.testing.strategies import point_sets, queries_for
+from ppadrc.testing.strategies import KINDS, point_sets, queries_for
 
 
 @settings(max_examples=300)
 @given(st.data())
 def test_depth_2d_matches_oracle_all_families(data):
-    pts = data.draw(point_sets(d=2, n_max=14))
+    kind = data.draw(st.sampled_from([k for k in KINDS if not k.startswith("coplanar")]))
+    pts = data.draw(point_sets(d=2, n_max=14, kind=kind))
     qs = data.draw(queries_for(pts))
     got = halfspace_depth(pts, qs)
     for q, g in zip(qs, got):

@@ -12,7 +12,7 @@ from ppadrc.errors import DegenerateInputError, ParameterError
 from ppadrc.geometry import centerpoint, centerpoint_batch
 from ppadrc.geometry.depth import halfspace_depth
 from ppadrc.geometry.exact2d import exact2d_batch, guarantee
-from ppadrc.testing.strategies import point_sets
+from ppadrc.testing.strategies import KINDS, point_sets
 
 
 def chebyshev_margin(pts, k):
@@ -68,8 +68,11 @@ def check_exact2d(pts):
     return True
 
 
+KINDS_2D = [k for k in KINDS if not k.startswith("coplanar")]  # mixed magnitudes included
+
+
 @settings(max_examples=400)
-@given(point_sets(d=2, n_min=1, n_max=16))
+@given(st.sampled_from(KINDS_2D).flatmap(lambda k: point_sets(d=2, n_min=1, n_max=16, kind=k)))
 def test_exact2d_meets_guarantee(pts):
     check_exact2d(pts)
 

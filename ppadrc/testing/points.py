@@ -4,7 +4,8 @@ Public through :mod:`ppadrc.testing.strategies`. Every family is built from Hypo
 primitives (integers, bounded floats, sampled exponents), so a failing example shrinks to a small
 readable point set (few points, small integers, short floats).
 
-Families (``point_sets(kind=...)``):
+Families (``point_sets(kind=...)``; ``kind=None`` draws one of ``DEFAULT_KINDS``, i.e. all but
+``mixed_magnitude``):
 - ``gaussian``: bounded floats in [-3, 3] (general position for generic draws);
 - ``grid``: small integers (many duplicates, collinear and coplanar subsets);
 - ``moment``: points (t, t^2, ..., t^d) on the moment curve for drawn t in [-2, 2] (the
@@ -42,6 +43,10 @@ KINDS = (
 
 # exponents of the mixed-magnitude family: 2**-600, 2**-300, 1, 2**400 (span 2**1000)
 MIXED_EXPONENTS = (-600, -300, 0, 400)
+# families drawn when no kind is given: all but ``mixed_magnitude``, which is drawn only on
+# request (the exact geometry is checked on it; float-based algorithms such as the hull QPs or
+# the Radon points make no exactness claim there, so their checks opt in explicitly)
+DEFAULT_KINDS = tuple(k for k in KINDS if k != "mixed_magnitude")
 
 
 def _rng(draw) -> np.random.Generator:
@@ -73,9 +78,10 @@ def _repeat(draw, base: np.ndarray, n: int) -> np.ndarray:
 def point_sets(
     draw, d: int | None = None, n_min: int = 1, n_max: int = 12, kind: str | None = None
 ):
-    """Draw an (n, d) float64 array from one of the families in ``KINDS``."""
+    """Draw an (n, d) float64 array from the family ``kind`` (one of ``KINDS``), or from one of
+    ``DEFAULT_KINDS`` when kind is None."""
     d = draw(st.sampled_from([2, 3, 4])) if d is None else d
-    kinds = [k for k in KINDS if d >= 3 or not k.startswith("coplanar")]
+    kinds = [k for k in DEFAULT_KINDS if d >= 3 or not k.startswith("coplanar")]
     kind = draw(st.sampled_from(kinds)) if kind is None else kind
     n = draw(st.integers(n_min, n_max))
     if kind == "gaussian":
