@@ -111,3 +111,12 @@ def test_every_stored_report_replays():
     for path in sorted(glob.glob(str(root / "*.json"))):
         r = replay(load_report(path))
         assert r["reproduced"] and r["status"] == "refuted", path
+
+
+def test_ppadrc_replay_finds_the_steps():
+    """The claims layer's replay (``ppadrc replay``) resolves step/ and number/ ids."""
+    from ppadrc.claims.report import replay as claims_replay
+
+    path = Path(__file__).resolve().parents[1] / "counterexamples" / "steps" / "step_T3-DH-BC.json"
+    r = claims_replay(load_report(path))
+    assert r["reproduced"] and r["claim"] == "step/T3-DH-BC"

@@ -56,7 +56,7 @@ def check_step(step_id: str, case: dict[str, Any], alpha: float | None = None):
             pass
         raise AssertionError(
             f"{step_id} fails (margin {verdict.evidence.margin:.4g}, α = {a:.3g}); report: "
-            f"{path}; replay: ppadrc.proofs.registry.replay(load_report('{path}'))"
+            f"{path}; replay: ppadrc replay {path}"
         )
     return verdict
 

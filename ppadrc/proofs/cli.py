@@ -52,8 +52,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
             "(number/...) on its default case; print the table (step or number, verdict, "
             "margin, hypotheses, report path) and write ppadrc.report/v1 reports to --out. "
             "Monte Carlo checks share --alpha by Bonferroni. Replay a report with "
-            "ppadrc.proofs.registry.replay (ppadrc replay once the claims registry includes "
-            "the steps)."
+            "ppadrc replay REPORT.json."
         ),
     )
     p.add_argument("--select", default=None, help="comma-separated ids or prefixes ('step/T3-*')")

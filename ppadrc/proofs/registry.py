@@ -2,9 +2,8 @@
 
 :func:`steps` lists every check by id in the paper's order (Lemma 1, Theorem 1, Lemma 4-5,
 Lemma 2 / Theorem 2 / Lemma 3, Theorem 3, Theorem 4, the symbolic proofs, then the numbers).
-For ``ppadrc replay`` to find these ids, ``ppadrc.claims.registry.claims()`` must include them
-(``{**all_claims(), **ppadrc.proofs.registry.steps()}``); until then :func:`replay` here does
-the same with this registry.
+``ppadrc replay`` finds these ids (``ppadrc.claims.registry.get_claim`` falls back to
+:func:`steps` for ``step/`` and ``number/`` ids); :func:`replay` here does the same directly.
 """
 
 from __future__ import annotations
