@@ -7,7 +7,7 @@ from hypothesis import given, settings
 
 from conftest import examples
 from ppadrc import dynamics
-from ppadrc.errors import HypothesisViolation, ParameterError
+from ppadrc.errors import DegenerateInputError, HypothesisViolation, ParameterError
 from ppadrc.geometry.hull import hull_contains
 from ppadrc.montecarlo import simulate
 from ppadrc.scenario import load_scenario
@@ -185,3 +185,24 @@ def test_too_many_faulty_neighbours_for_the_algorithm(include_self):
 def test_seed_must_be_nonnegative_int():
     with pytest.raises(ParameterError, match="seed"):
         dynamics.run_streams(-1, 0)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    raises=DegenerateInputError,
+    reason="finding (issue 6, geometry kernels): a received set with a subnormal coordinate "
+    "next to O(1) ones trips the centerpoint kernels' scaling guard, so a Byzantine agent "
+    "can stop the run by sending such a message",
+)
+@pytest.mark.parametrize("name", ["paper-2d", "paper-3d"])
+def test_a_byzantine_message_with_a_subnormal_coordinate_does_not_stop_the_run(name):
+    """Resilience: within the hypotheses the run completes whatever the faulty agents send;
+    here they send the fixed point (0, ..., 0, 5e-324)."""
+    sc = load_scenario(name)
+    point = [0.0] * (sc.dimension - 1) + [5e-324]
+    sc = sc.replace(
+        iterations=5, faulty={"count": sc.n_faulty, "strategy": {"kind": "fixed", "point": point}}
+    )
+    tr = dynamics.run(sc, seed=0, run_index=0)
+    pts = np.concatenate([tr.X.reshape(-1, sc.dimension), tr.final])
+    assert hull_contains(sc.initial_states, pts, tol=1e-9).all()

@@ -33,15 +33,16 @@ GRAPH_KINDS = ("complete", "random_in_neighbourhoods", "explicit")
 TINY = 2.0**-20
 
 
-def _coords(draw, d: int, bound: float) -> list[float]:
-    return draw(st.lists(_float(bound), min_size=d, max_size=d))
+def _coords(draw, d: int, bound: float, extreme: bool = False) -> list[float]:
+    return draw(st.lists(_float(bound, extreme), min_size=d, max_size=d))
 
 
 def _float(bound: float, extreme: bool = False):
-    """Floats in [-bound, bound]: 0.0 or |x| >= TINY; with ``extreme`` any normal double
-    (mixed magnitudes such as 4.0 next to 1e-307 in one set). Shrinks toward 0.0."""
+    """Floats in [-bound, bound]: 0.0 or |x| >= TINY; with ``extreme`` any finite double,
+    subnormals included (mixed magnitudes such as 4.0 next to 1e-307 or 5e-324 in one set).
+    Shrinks toward 0.0."""
     if extreme:
-        return st.floats(-bound, bound, allow_nan=False, allow_subnormal=False)
+        return st.floats(-bound, bound, allow_nan=False)
     mag = st.floats(TINY, bound)
     return st.one_of(st.just(0.0), mag, mag.map(lambda v: -v))
 
@@ -52,26 +53,32 @@ def _float(bound: float, extreme: bool = False):
 
 
 @st.composite
-def fault_strategies(draw, d: int = 2, kinds: tuple[str, ...] | None = None):
+def fault_strategies(
+    draw, d: int = 2, kinds: tuple[str, ...] | None = None, extreme_values: bool = False
+):
     """A faulty-agent strategy dict (plain data, ``faulty.strategy``), kind from ``kinds``
     (default: every kind of ``ppadrc.scenario.FAULT_KINDS``); points from st.floats, so far
-    placements (up to 1e3) and placements inside the states both occur."""
+    placements (up to 1e3) and placements inside the states both occur. Coordinates and box
+    widths are 0.0 or of magnitude >= TINY unless ``extreme_values`` (any double, subnormals
+    included: a Byzantine agent may send any float)."""
     from ..scenario import FAULT_KINDS
 
     kind = draw(st.sampled_from(kinds if kinds is not None else FAULT_KINDS))
     bound = draw(st.sampled_from([1.0, 10.0, 1e3]))
+    ex = extreme_values
     if kind == "fixed":
-        return {"kind": kind, "point": _coords(draw, d, bound)}
+        return {"kind": kind, "point": _coords(draw, d, bound, ex)}
     if kind == "uniform_box":
-        lo = _coords(draw, d, bound)
-        width = draw(st.lists(st.floats(0.0, 5.0), min_size=d, max_size=d))
-        return {"kind": kind, "low": lo, "high": [a + w for a, w in zip(lo, width)]}
+        lo = _coords(draw, d, bound, ex)
+        w = st.floats(0.0, 5.0) if ex else st.one_of(st.just(0.0), st.floats(TINY, 5.0))
+        width = draw(st.lists(w, min_size=d, max_size=d))
+        return {"kind": kind, "low": lo, "high": [a + b for a, b in zip(lo, width)]}
     if kind == "equivocate":
         k = draw(st.integers(1, 4))
-        return {"kind": kind, "points": [_coords(draw, d, bound) for _ in range(k)]}
+        return {"kind": kind, "points": [_coords(draw, d, bound, ex) for _ in range(k)]}
     if kind == "adaptive_target":
         factor = draw(st.floats(0.5, 10.0))
-        return {"kind": kind, "target": _coords(draw, d, bound), "factor": factor}
+        return {"kind": kind, "target": _coords(draw, d, bound, ex), "factor": factor}
     if kind == "adaptive_outward":
         return {"kind": kind, "factor": draw(st.floats(0.5, 10.0))}
     if kind == "silent":
@@ -177,7 +184,8 @@ def scenarios(
     ``random_in_neighbourhoods``, ``explicit``. fault_kinds: restrict the fault strategy.
     partial_noise: noise on a strict subset of the dimensions (True), on all (False), either
     (None). Initial states: small integers (duplicates, collinear subsets) or floats, 0.0 or
-    of magnitude >= TINY unless ``extreme_values`` (then any normal double: mixed magnitudes);
+    of magnitude >= TINY unless ``extreme_values`` (then any finite double, subnormals included,
+    in the states and the faulty agents' placements: mixed magnitudes);
     ``states`` = "grid" or "floats" picks one of the two (None: either)."""
     from ..scenario import Scenario
 
@@ -198,7 +206,7 @@ def scenarios(
         elem = _float(10.0, extreme_values)
     x0 = draw(st.lists(st.lists(elem, min_size=d, max_size=d), min_size=nb, max_size=nb))
 
-    strategy = draw(fault_strategies(d, kinds=fault_kinds))
+    strategy = draw(fault_strategies(d, kinds=fault_kinds, extreme_values=extreme_values))
     silent = strategy["kind"] == "silent"
     nf = draw(st.integers(0, max_faulty))
     kind = draw(st.sampled_from(graph_kinds))
