@@ -3,8 +3,9 @@ s_i(t) is a convex combination of the normal in-neighbours' y_j(t) with a_ij(t) 
 """
 
 from _pins import pinned
-from hypothesis import given
+from hypothesis import given, settings
 
+from conftest import examples
 from ppadrc.claims.registry import get_claim
 from ppadrc.testing.assertions import check_claim
 
@@ -12,6 +13,7 @@ CLAIM = get_claim("L1")
 
 
 @pinned("L1")
+@settings(max_examples=examples(0.25))  # each example runs ~200 Monte Carlo runs
 @given(case=CLAIM.strategy("tiny"))
 def test_l1(case):
     check_claim("L1", case)
