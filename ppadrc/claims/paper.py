@@ -210,9 +210,14 @@ class L1(_ScenarioClaim):
         return [h for h in scenario_hypotheses(case) if h.id != "H-noise"]
 
     def strategy(self, profile: str = "ci"):
+        """Received sets on an integer grid (exact degeneracies) and, for the search, generated
+        scenarios in the thorough profile only (their transcripts cost an LP per (t, i); the
+        paper's presets are always candidates of ``ppadrc verify``)."""
         from .cases import received_set_cases, scenario_cases
 
-        return st_one_of(received_set_cases(), scenario_cases(profile))
+        if profile == "thorough":
+            return st_one_of(received_set_cases(), scenario_cases(profile))
+        return received_set_cases()
 
     def _sets(self, case):
         """(normal in-neighbours' y_j, s, where) for every checked (t, i); count excluded."""

@@ -32,7 +32,7 @@ def scenario_of(case: dict[str, Any]) -> Scenario:
     return _scenario(json.dumps(case["scenario"], sort_keys=True))
 
 
-@functools.lru_cache(maxsize=32)
+@functools.lru_cache(maxsize=512)
 def _finals(blob: str, seed: int, start: int, stop: int, iterations: int | None) -> np.ndarray:
     sc = _scenario(blob)
     if iterations is not None and iterations != sc.iterations:
