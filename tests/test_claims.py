@@ -181,3 +181,35 @@ def test_scenario_claim_on_a_scenario_case_is_reproducible():
     v1, p1 = c.check(case, 0.01)
     v2, p2 = c.check(json.loads(json.dumps(case)), 0.01)
     assert json.dumps(v1.to_json()) == json.dumps(v2.to_json()) and p1 == p2
+
+
+def test_t4_at_the_edge_gamma_l_within_rounding_of_1_minus_upsilon():
+    """γ_l > 1 - υ in the reals but (1 - γ_l)/υ rounds to 1: ρ is infinite, the bound holds
+    (found by the property search: formerly a ZeroDivisionError)."""
+    case = {
+        "kind": "privacy",
+        "scenario": {
+            "schema": "ppadrc.scenario/v1",
+            "name": "edge",
+            "dimension": 2,
+            "initial_states": [[0.0, 0.0]] * 4,
+            "faulty": {"count": 0, "strategy": {"kind": "silent"}},
+            "graph": {"kind": "complete"},
+            "noise": {"scale": 1.0, "decay": 0.75, "dims": None},
+            "step_size": {
+                "kind": "constant",
+                "value": 0.25000000000000006,
+                "gamma_l": 0.25000000000000006,
+                "gamma_m": 0.25000000000000006,
+            },
+            "iterations": 5,
+            "runs": 10,
+            "centerpoint": "exact2d",
+            "include_self": False,
+        },
+        "x0_prime": [[0, 0], [0, 0], [0, 0], [0.5, 0]],
+        "alpha": 2.0,
+        "seed": 0,
+    }
+    v, _ = get_claim("T4").check(case, 0.5)
+    assert v.status == "consistent"

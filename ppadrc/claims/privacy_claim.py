@@ -85,6 +85,18 @@ class T4(Claim):
         from ..privacy import exact_divergence
 
         res = exact_divergence(self._pair(case), float(case["alpha"]), seed=int(case["seed"]))
+        if not math.isfinite(res.bound) and res.verdict != "inapplicable":
+            # ρ is infinite in floating point (γ_l within rounding of 1 - υ): the bound holds
+            return Evidence(
+                {"D_alpha": res.infinite_hi},
+                {"D_alpha": res.infinite_hi},
+                {"αρ dist²": res.bound},
+                1e300,
+                "Theorem 4's bound is infinite",
+                0.0,
+                1,
+                {"reason": res.reason},
+            )
         if res.verdict == "inapplicable" or not math.isfinite(res.bound):
             return Evidence(
                 {"D_alpha": None},

@@ -68,7 +68,12 @@ def tail_energy(rT2: np.ndarray, w: np.ndarray, g_lo: float, g_hi: float, ups: f
     Σ_i w_i r_i(T)² / (1 − q²) with q = (1 − γ)/υ, γ = g_hi (lower bound) and g_lo (upper)."""
     base = float((w * rT2).sum())
     q_hi, q_lo = (1.0 - g_lo) / ups, (1.0 - g_hi) / ups
-    return base / (1.0 - q_lo**2), base / (1.0 - q_hi**2)
+
+    def geo(q: float) -> float:  # the geometric factor; infinite where q rounds to >= 1
+        den = 1.0 - q**2
+        return base / den if den > 0 else (0.0 if base == 0 else math.inf)
+
+    return geo(q_lo), geo(q_hi)
 
 
 @dataclass
@@ -262,7 +267,8 @@ def exact_divergence(
     else:
         g_lo, g_hi = gl, gm
     t_lo, t_hi = tail_energy(rT2, w, g_lo, g_hi, ups)
-    kappa = ups**2 / (lam**2 * (ups**2 - (1.0 - gl) ** 2))
+    den = lam**2 * (ups**2 - (1.0 - gl) ** 2)
+    kappa = ups**2 / den if den > 0 else math.inf  # γ_l within rounding of 1 - υ
     D_T = a * MT / 2.0
     D_lo, D_hi = a * (MT + t_lo) / 2.0, a * (MT + t_hi) / 2.0
     worst = a * float(w.sum()) * kappa / 2.0
