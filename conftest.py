@@ -45,6 +45,13 @@ def examples(fraction: float) -> int:
     return max(1, int(settings().max_examples * fraction))
 
 
+def scaled(n: int) -> int:
+    """``n`` examples under the ``fast`` profile (60), scaled with the active profile's
+    ``max_examples`` (so ``thorough`` runs about 17 times as many). For tests whose example
+    count was tuned for the default run; the profile still owns the count."""
+    return max(1, round(n * settings().max_examples / 60))
+
+
 def pytest_addoption(parser):
     parser.addoption("--runslow", action="store_true", default=False, help="run slow checks")
 

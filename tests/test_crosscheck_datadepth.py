@@ -7,6 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from conftest import scaled
 from ppadrc.geometry.depth import halfspace_depth
 from ppadrc.testing.strategies import point_sets
 
@@ -15,7 +16,7 @@ dd = pytest.importorskip("depth.model.multivariate", reason="data-depth not inst
 pytestmark = pytest.mark.crosscheck
 
 
-@settings(max_examples=150)
+@settings(max_examples=scaled(150))
 @given(st.data())
 def test_depth_agrees_with_data_depth(data):
     """All point-set families (degenerate ones included); queries are data points and random

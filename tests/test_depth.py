@@ -11,12 +11,13 @@ from oracles import (
     depth_random_directions_upper,
 )
 
+from conftest import scaled
 from ppadrc.errors import DegenerateInputError, ParameterError
 from ppadrc.geometry.depth import halfspace_depth
 from ppadrc.testing.strategies import KINDS, point_sets, queries_for
 
 
-@settings(max_examples=300)
+@settings(max_examples=scaled(300))
 @given(st.data())
 def test_depth_2d_matches_oracle_all_families(data):
     kind = data.draw(st.sampled_from([k for k in KINDS if not k.startswith("coplanar")]))
@@ -27,7 +28,7 @@ def test_depth_2d_matches_oracle_all_families(data):
         assert g == depth_2d_oracle(pts, q)
 
 
-@settings(max_examples=150)
+@settings(max_examples=scaled(150))
 @given(st.data())
 def test_depth_nd_matches_general_position_oracle(data):
     d = data.draw(st.sampled_from([3, 4]))
@@ -43,7 +44,7 @@ def test_depth_nd_matches_general_position_oracle(data):
     assume(checked > 0)
 
 
-@settings(max_examples=200)
+@settings(max_examples=scaled(200))
 @given(st.data())
 def test_depth_nd_degenerate_upper_bound_and_identities(data):
     """Degenerate families: depth <= every closed count (random and data-induced directions),
@@ -68,7 +69,7 @@ def test_depth_nd_degenerate_upper_bound_and_identities(data):
     assert np.array_equal(halfspace_depth(tp, tq), got)
 
 
-@settings(max_examples=120)
+@settings(max_examples=scaled(120))
 @given(st.data())
 def test_depth_embedded_plane_equals_2d_depth(data):
     """Points and (exactly representable) queries on a tilted integer plane in R^3 (or R^4 with

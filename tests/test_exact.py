@@ -36,6 +36,7 @@ from hypothesis import strategies as st
 from numba import njit
 from oracles import depth_2d_oracle
 
+from conftest import scaled
 from ppadrc.errors import DegenerateInputError, ParameterError
 from ppadrc.geometry import centerpoint, centerpoint_batch, get_algorithm, halfspace_depth
 from ppadrc.geometry import exact as ex
@@ -173,7 +174,7 @@ def check_result(x: np.ndarray, kind: str) -> None:
 
 
 @settings(
-    max_examples=220,
+    max_examples=scaled(220),
     derandomize=True,
     deadline=None,
     suppress_health_check=[HealthCheck.too_slow],

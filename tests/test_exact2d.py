@@ -8,6 +8,7 @@ from oracles import depth_2d_oracle
 from scipy.optimize import linprog
 from test_magnitudes import check_kernel_bound, run_kernel_2d
 
+from conftest import scaled
 from ppadrc.errors import DegenerateInputError, ParameterError
 from ppadrc.geometry import centerpoint, centerpoint_batch
 from ppadrc.geometry.depth import halfspace_depth
@@ -71,7 +72,7 @@ def check_exact2d(pts):
 KINDS_2D = [k for k in KINDS if not k.startswith("coplanar")]  # mixed magnitudes included
 
 
-@settings(max_examples=400)
+@settings(max_examples=scaled(400))
 @given(st.sampled_from(KINDS_2D).flatmap(lambda k: point_sets(d=2, n_min=1, n_max=16, kind=k)))
 def test_exact2d_meets_guarantee(pts):
     check_exact2d(pts)
@@ -83,7 +84,7 @@ def test_exact2d_degenerate_error_is_rare_on_random_sets():
     assert np.mean(ok) > 0.95
 
 
-@settings(max_examples=50)
+@settings(max_examples=scaled(50))
 @given(st.integers(1, 12), st.integers(0, 2**31))
 def test_exact2d_batch_padded_counts(nmax, seed):
     rng = np.random.default_rng(seed)

@@ -16,6 +16,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from conftest import scaled
 from ppadrc.errors import ParameterError
 from ppadrc.geometry.hull import (
     HullMembership,
@@ -38,7 +39,7 @@ def cfg(n: int):
         deadline=None,
         derandomize=True,
         database=None,
-        max_examples=n,
+        max_examples=scaled(n),
         suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
     )
 

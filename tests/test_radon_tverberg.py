@@ -20,6 +20,7 @@ from hypothesis import strategies as st
 from oracles import depth_2d_oracle
 from scipy.stats import binomtest
 
+from conftest import scaled
 from ppadrc.errors import DegenerateInputError, ParameterError
 from ppadrc.geometry.depth import halfspace_depth
 from ppadrc.geometry.radon import (
@@ -317,7 +318,7 @@ def _check_tverberg(pts: np.ndarray) -> dict:
     return {"raised": False, "method": cert["method"]}
 
 
-@settings(max_examples=220, **SETTINGS)
+@settings(max_examples=scaled(220), **SETTINGS)
 @given(any_set(n_max=40))
 @example(np.zeros((5, 3)))
 @example(np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [0.2, 0.2]]))  # n = d+2, interior point
@@ -335,7 +336,7 @@ def test_tverberg_outcome_summary():
     assert OUTCOMES.get("iterated-tverberg", 0) >= 0.5 * sum(OUTCOMES.values())
 
 
-@settings(max_examples=20, **SETTINGS)
+@settings(max_examples=scaled(20), **SETTINGS)
 @given(st.sampled_from([2, 3, 4]), st.integers(56, 220), st.integers(0, 2**32 - 1))
 def test_tverberg_larger_sets(d, n, seed):
     n = min(n, {2: 220, 3: 150, 4: 64}[d])
@@ -451,7 +452,7 @@ def test_tverberg_guarantee_formula():
 # ---------------------------------------------------------------------------------------------
 
 
-@settings(max_examples=80, **SETTINGS)
+@settings(max_examples=scaled(80), **SETTINGS)
 @given(st.sampled_from([1, 2, 3, 4, 5]), st.integers(0, 2**32 - 1), st.booleans())
 def test_radon_point_lies_in_both_parts(d, seed, dup):
     from ppadrc.geometry.radon import exact_hull_weights
@@ -486,7 +487,7 @@ def test_radon_batch_degenerate_groups():
     assert 0.0 <= pts[1, 0] <= 3.0 and pts[1, 1] == 0.0
 
 
-@settings(max_examples=80, **SETTINGS)
+@settings(max_examples=scaled(80), **SETTINGS)
 @given(any_set(n_max=11))
 def test_depth_oracles_agree(pts):
     """tverberg.exact_depth (used as a proof for tiny inputs) and the d = 4 test oracle agree
@@ -501,7 +502,7 @@ def test_depth_oracles_agree(pts):
             assert depth_2d_oracle(pts, q) == ref
 
 
-@settings(max_examples=4, **SETTINGS)
+@settings(max_examples=scaled(4), **SETTINGS)
 @given(extra_sets(d=4, n_min=10, n_max=16))
 def test_fast_oracle_matches_halfspace_depth_d4(pts):
     m = pts.mean(axis=0)
@@ -606,7 +607,7 @@ def test_radon_default_rng_is_deterministic():
     assert np.array_equal(p1, p2) and np.array_equal(d1, d2)
 
 
-@settings(max_examples=120, **SETTINGS)
+@settings(max_examples=scaled(120), **SETTINGS)
 @given(any_set(n_max=40), st.integers(0, 2**32 - 1))
 def test_radon_degenerate_and_generic_inputs(pts, seed):
     """Never a silent wrong answer on degenerate inputs: the result has depth >= 1 always, meets
