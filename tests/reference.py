@@ -231,61 +231,84 @@ def _sqdist(a, b) -> Fraction:
     return sum((x - y) ** 2 for x, y in zip(a, b))
 
 
-def _solve(A, b):
-    """Exact solution of the square system A x = b (Gaussian elimination), or None."""
-    n = len(A)
-    M = [list(A[r]) + [b[r]] for r in range(n)]
-    for c in range(n):
-        piv = next((r for r in range(c, n) if M[r][c] != 0), None)
-        if piv is None:
-            return None
-        M[c], M[piv] = M[piv], M[c]
-        for r in range(n):
-            if r != c and M[r][c] != 0:
-                f = M[r][c] / M[c][c]
-                M[r] = [a - f * bb for a, bb in zip(M[r], M[c])]
-    return [M[r][n] / M[r][r] for r in range(n)]
+def _det_adj(G):
+    """Determinant and adjugate of a 1x1, 2x2 or 3x3 integer matrix (exact, integers)."""
+    r = len(G)
+    if r == 1:
+        return G[0][0], [[1]]
+    if r == 2:
+        (a, b), (c, d) = G
+        return a * d - b * c, [[d, -b], [-c, a]]
+    cof = [[0] * 3 for _ in range(3)]
+    for i in range(3):
+        for j in range(3):
+            rows = [x for x in range(3) if x != i]
+            cols = [y for y in range(3) if y != j]
+            m = (
+                G[rows[0]][cols[0]] * G[rows[1]][cols[1]]
+                - G[rows[0]][cols[1]] * G[rows[1]][cols[0]]
+            )
+            cof[i][j] = (-1) ** (i + j) * m
+    det = sum(G[0][j] * cof[0][j] for j in range(3))
+    return det, [[cof[j][i] for j in range(3)] for i in range(3)]
 
 
-def _nearest_on_flat(s, normals, offsets):
-    """The point of {x : n_j·x = b_j for all j} nearest to s (x = s - Σ λ_j n_j), or None if
-    the normals are dependent."""
-    G = [[_dot(a, b) for b in normals] for a in normals]
-    rhs = [_dot(n, s) - b for n, b in zip(normals, offsets)]
-    lam = _solve(G, rhs)
-    if lam is None:
-        return None
-    return tuple(sc - sum(lj * n[k] for lj, n in zip(lam, normals)) for k, sc in enumerate(s))
+def _idot(a, b) -> int:
+    return sum(x * y for x, y in zip(a, b))
 
 
-def _flats_near(P, s, lim2):
-    """Hyperplanes spanned by data points (lines through 2 points in 2-D, planes through 3 in
-    3-D) within distance sqrt(lim2) of s, as (normal, offset); in 3-D also the lines through
-    2 data points within that distance, each as two planes (normal, offset) pairs."""
-    d = len(s)
-    hyper, lines = set(), []
-    for S in combinations(range(len(P)), d):
-        a = P[S[0]]
-        vs = [tuple(x - y for x, y in zip(P[j], a)) for j in S[1:]]
+def _flats_near(P, S, near):
+    """Equations n·x = b (integer n, b) of the flats spanned by data points that pass within
+    the limit of S (``near(num, den)``: is num/den <= limit² ?): hyperplanes through d points
+    (lines in 2-D, planes in 3-D) and, in 3-D, the lines through 2 points (each as two planes
+    through it). All in the integer frame of :func:`distance_bound_to_depth_region`."""
+    d = len(S)
+    eqs = set()
+    for T in combinations(range(len(P)), d):
+        a = P[T[0]]
+        vs = [tuple(x - y for x, y in zip(P[j], a)) for j in T[1:]]
         n = (-vs[0][1], vs[0][0]) if d == 2 else _cross(vs[0], vs[1])
         if not any(n):
             continue
-        b = _dot(n, a)
-        if (_dot(n, s) - b) ** 2 <= lim2 * _dot(n, n):
-            k = next(c for c in n if c != 0)
-            hyper.add((tuple(c / k for c in n), b / k))
+        b = _idot(n, a)
+        if near((_idot(n, S) - b) ** 2, _idot(n, n)):
+            eqs.add(_normalise(n, b))
     if d == 3:
         for i, j in combinations(range(len(P)), 2):
             v = tuple(x - y for x, y in zip(P[j], P[i]))
             if not any(v):
                 continue
-            # two independent normals of the line: v × e_c for the two axes c with largest |v|
-            ns = [_cross(v, e) for e in ((1, 0, 0), (0, 1, 0), (0, 0, 1))]
-            ns = [n for n in ns if any(n)][:2]
-            q = _nearest_on_flat(s, ns, [_dot(n, P[i]) for n in ns])
-            if q is not None and _sqdist(s, q) <= lim2:
-                lines.append([(n, _dot(n, P[i])) for n in ns])
-    return sorted(hyper), lines
+            ns = [n for n in (_cross(v, e) for e in ((1, 0, 0), (0, 1, 0), (0, 0, 1))) if any(n)]
+            ns = ns[:2]
+            line = [(n, _idot(n, P[i])) for n in ns]
+            q = _nearest_on_flat(S, line)
+            if q is not None and near(*q[1]):
+                eqs.update(_normalise(n, b) for n, b in line)
+    return sorted(eqs)
+
+
+def _normalise(n, b):
+    g = 0
+    for c in (*n, b):
+        g = math.gcd(g, c)
+    sign = 1 if next(c for c in n if c != 0) > 0 else -1
+    return tuple(sign * c // g for c in n), sign * b // g
+
+
+def _nearest_on_flat(S, eqs):
+    """The point of {x : n·x = b for (n, b) in eqs} nearest to the integer point S, as
+    (numerator vector, (squared-distance numerator, denominator)) with the point equal to
+    numerator / det; None if the normals are dependent. x = S - Σ λ_j n_j, G λ = N S - B."""
+    N = [n for n, _ in eqs]
+    G = [[_idot(a, b) for b in N] for a in N]
+    det, adj = _det_adj(G)
+    if det == 0:
+        return None
+    rhs = [_idot(n, S) - b for n, b in eqs]
+    mu = [_idot(row, rhs) for row in adj]  # λ = mu / det
+    shift = [sum(mu[j] * N[j][k] for j in range(len(N))) for k in range(len(S))]
+    num = [det * sk - sh for sk, sh in zip(S, shift)]
+    return num, (_idot(shift, shift), det * det), det
 
 
 def distance_bound_to_depth_region(points, s, k: int, limit: Fraction) -> tuple[bool, str]:
@@ -313,22 +336,30 @@ def distance_bound_to_depth_region(points, s, k: int, limit: Fraction) -> tuple[
     near = sorted(_sqdist(sf, p) for p in P)[: m - k + 1]
     if near[-1] <= lim2:
         return True, "nearest-subset bound"
-    hyper, lines = _flats_near(P, sf, lim2)
-    eqs = list(dict.fromkeys(hyper + [e for line in lines for e in line]))
-    cands = {p for p in P if _sqdist(sf, p) <= lim2}
+    # integer frame: x -> L x with L the common denominator of every coordinate
+    L = 1
+    for c in (*sf, *(c for p in P for c in p)):
+        L = math.lcm(L, c.denominator)
+    Pi = [tuple(int(c * L) for c in p) for p in P]
+    Si = tuple(int(c * L) for c in sf)
+    lim2L = lim2 * L * L
+
+    def within(num: int, den: int) -> bool:  # num/den <= limit² in the integer frame
+        return num * lim2L.denominator <= lim2L.numerator * den
+
+    eqs = _flats_near(Pi, Si, within)
+    cands = {tuple(Fraction(c, L) for c in p) for p in Pi if within(_sqdist(Si, p), 1)}
     for r in range(1, d + 1):
         for sub in combinations(eqs, r):
-            q = _nearest_on_flat(sf, [e[0] for e in sub], [e[1] for e in sub])
-            if q is not None and _sqdist(sf, q) <= lim2:
-                cands.add(q)
-    best = None
+            res = _nearest_on_flat(Si, list(sub))
+            if res is not None and within(*res[1]):
+                num, _, det = res
+                cands.add(tuple(Fraction(c, det * L) for c in num))
     for q in sorted(cands, key=lambda c: _sqdist(sf, c)):
         if exact_depth(points, list(q), at_least=k) >= k:
-            best = _sqdist(sf, q)
-            break
-    if best is None:
-        return False, f"exact: no point of D_k within {float(limit)} ({len(cands)} candidates)"
-    return True, f"exact distance {math.sqrt(best)} <= {float(limit)}"
+            dist = math.sqrt(_sqdist(sf, q))
+            return True, f"exact distance {dist} <= {float(limit)}"
+    return False, f"exact: no point of D_k within {float(limit)} ({len(cands)} candidates)"
 
 
 # ----------------------------------------------------------------------------------------------
