@@ -68,38 +68,32 @@ def mean_bounds(x: np.ndarray, alpha: float) -> tuple[float, float, float, float
     return m, se, m - q * se, m + q * se
 
 
+def _variance_parts(x: np.ndarray, alpha: float) -> tuple[float, int, float]:
+    """(s², n, sqrt((m4 - s⁴)/n) z_{1-α}) of a sample (n >= 3)."""
+    x = np.asarray(x, dtype=np.float64).ravel()
+    n = x.size
+    if n < 3:
+        raise ParameterError("runs", f"a variance bound needs >= 3 samples; got {n}")
+    s2 = float(x.var(ddof=1))
+    m4 = float(np.mean((x - x.mean()) ** 4))
+    z = float(stats.norm.ppf(1.0 - alpha))
+    return s2, n, z * math.sqrt(max(m4 - s2 * s2, 0.0) / n)
+
+
 def variance_lower_bound(x: np.ndarray, alpha: float) -> tuple[float, float]:
     """(sample variance, one-sided lower confidence bound of var(x)).
 
     The smaller of two bounds: the chi-square bound (exact under normality) and the asymptotic
     bound s² - z_{1-α} sqrt((m4 - s⁴)/n) (valid for any distribution with a finite fourth
     moment). Taking the minimum keeps the bound valid when either model holds."""
-    alpha = _check_alpha(alpha)
-    x = np.asarray(x, dtype=np.float64).ravel()
-    n = x.size
-    if n < 3:
-        raise ParameterError("runs", f"a variance bound needs >= 3 samples; got {n}")
-    s2 = float(x.var(ddof=1))
+    s2, n, half = _variance_parts(x, _check_alpha(alpha))
     chi = (n - 1) * s2 / float(stats.chi2.ppf(1.0 - alpha, n - 1))
-    c = x - x.mean()
-    m4 = float(np.mean(c**4))
-    z = float(stats.norm.ppf(1.0 - alpha))
-    adf = s2 - z * math.sqrt(max(m4 - s2 * s2, 0.0) / n)
-    return s2, min(chi, adf)
+    return s2, min(chi, s2 - half)
 
 
 def variance_upper_bound(x: np.ndarray, alpha: float) -> tuple[float, float]:
     """(sample variance, one-sided upper confidence bound of var(x)); the larger of the
     chi-square and the fourth-moment bounds (see :func:`variance_lower_bound`)."""
-    alpha = _check_alpha(alpha)
-    x = np.asarray(x, dtype=np.float64).ravel()
-    n = x.size
-    if n < 3:
-        raise ParameterError("runs", f"a variance bound needs >= 3 samples; got {n}")
-    s2 = float(x.var(ddof=1))
+    s2, n, half = _variance_parts(x, _check_alpha(alpha))
     chi = (n - 1) * s2 / float(stats.chi2.ppf(alpha, n - 1))
-    c = x - x.mean()
-    m4 = float(np.mean(c**4))
-    z = float(stats.norm.ppf(1.0 - alpha))
-    adf = s2 + z * math.sqrt(max(m4 - s2 * s2, 0.0) / n)
-    return s2, max(chi, adf)
+    return s2, max(chi, s2 + half)

@@ -9,7 +9,6 @@ Lemma 2 / Theorem 2 / Lemma 3, Theorem 3, Theorem 4, the symbolic proofs, then t
 from __future__ import annotations
 
 import functools
-import json
 from typing import Any
 
 from ..errors import ParameterError
@@ -66,21 +65,9 @@ def select(ids: str | None) -> list[Step]:
 
 
 def replay(report: dict[str, Any]) -> dict[str, Any]:
-    """``ppadrc.claims.report.replay`` for a step report: re-run the check on the stored case and
-    α, compare verdict and parameters bit for bit (after a JSON round trip)."""
-    from ..claims.base import _jsonable
-    from ..claims.report import _diff
+    """``ppadrc replay`` for a step report (``ppadrc.claims.registry.get_claim`` finds step and
+    number ids, so this is ``ppadrc.claims.report.replay``)."""
+    from ..claims.report import replay as replay_report
 
-    step = get_step(report["claim"]["id"])
-    verdict, params = step.check(report["case"], float(report["alpha"]))
-    new = {"verdict": verdict.to_json(), "params": _jsonable(params)}
-    old = {"verdict": report["verdict"], "params": report["params"]}
-    new = json.loads(json.dumps(new, allow_nan=False))
-    diffs = _diff(old, new)
-    return {
-        "schema": "ppadrc.replay/v1",
-        "claim": step.id,
-        "reproduced": not diffs,
-        "status": verdict.status,
-        "differences": diffs,
-    }
+    get_step(report["claim"]["id"])  # a clear error for a non-step id
+    return replay_report(report)
