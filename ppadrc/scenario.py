@@ -256,7 +256,10 @@ class Scenario:
                 step_size=dict(data["step_size"]),
                 iterations=int(data["iterations"]),
                 runs=int(data.get("runs", 1000)),
-                centerpoint=str(data.get("centerpoint", "exact2d")),
+                centerpoint=str(
+                    data.get("centerpoint")
+                    or ("exact2d" if int(data["dimension"]) == 2 else "exact")
+                ),
                 include_self=include_self,
                 allow_violations=allow_violations,
                 description=str(data.get("description", "")),
