@@ -69,28 +69,32 @@ def code_digest() -> str:
 
 
 class Progress:
-    """A dependency-free progress bar on stderr (silent when disabled or not a TTY in CI)."""
+    """Runs done, rate and time left on stderr (a ``tqdm`` bar); silent when disabled.
 
-    def __init__(self, total: int, label: str, enabled: bool = True):
-        self.total, self.label, self.done = total, label, 0
-        self.enabled = enabled
-        self.t0 = time.perf_counter()
+    ``initial``: runs already done (resumed from the checkpoint), so the rate and the time left
+    count only the runs computed now."""
+
+    def __init__(self, total: int, label: str, enabled: bool = True, initial: int = 0):
+        self.total, self.label, self.done = total, label, initial
+        self.bar = None
+        if enabled:
+            from tqdm import tqdm
+
+            self.bar = tqdm(
+                total=total,
+                initial=initial,
+                desc=label,
+                unit="run",
+                file=sys.stderr,
+                dynamic_ncols=True,
+            )
 
     def update(self, k: int) -> None:
         self.done += k
-        if not self.enabled:
-            return
-        el = time.perf_counter() - self.t0
-        frac = self.done / max(self.total, 1)
-        eta = el / frac - el if frac > 0 else float("nan")
-        bar = "#" * int(30 * frac) + "." * (30 - int(30 * frac))
-        end = "\n" if self.done >= self.total else ""
-        print(
-            f"\r{self.label} [{bar}] {self.done}/{self.total} runs  {el:6.1f}s  eta {eta:6.1f}s",
-            end=end,
-            file=sys.stderr,
-            flush=True,
-        )
+        if self.bar is not None:
+            self.bar.update(k)
+            if self.done >= self.total:
+                self.bar.close()
 
 
 def _chunk_worker(
@@ -136,8 +140,8 @@ def simulate(
     ck = Path(checkpoint_dir) if checkpoint_dir is not None else None
     if ck is not None:
         todo = _load_checkpoint(ck, sc, seed, chunk, todo, finals, n_approx, viol)
-    bar = Progress(runs, f"simulate {sc.name}", progress)
-    bar.update(runs - sum(b - a for a, b in todo))
+    resumed = runs - sum(b - a for a, b in todo)
+    bar = Progress(runs, f"simulate {sc.name}", progress, initial=resumed)
 
     def store(start, f, na, v):
         stop = start + f.shape[0]
