@@ -39,7 +39,6 @@ def _cmd_verify(args: argparse.Namespace) -> dict[str, Any]:
 
 def _store(table: dict[str, Any]) -> None:
     """Copy the reports of refuted claims to ``counterexamples/`` (JSON + Markdown)."""
-    import json
     from pathlib import Path
 
     from .report import load_report, write_report
@@ -49,8 +48,6 @@ def _store(table: dict[str, Any]) -> None:
         if row["verdict"] == "refuted" and row["report"]:
             rep = load_report(row["report"])
             write_report(rep, dest / Path(row["report"]).name)
-    (dest / "README.md").parent.mkdir(exist_ok=True)
-    json.dumps(table)  # table is JSON-able (checked)
 
 
 def _cmd_replay(args: argparse.Namespace) -> dict[str, Any]:
