@@ -211,6 +211,7 @@ def run_kernel(
     y = np.empty_like(x)
     eta = np.zeros_like(x)
     msg = np.empty((max(nf, 1), nb, d))
+    prev = np.full((max(nf, 1), nb, d), np.nan)
     has = np.zeros((max(nf, 1), nb), dtype=np.bool_)
     mbuf = np.empty(d)
     cap = n + 1
@@ -245,7 +246,9 @@ def run_kernel(
             for r in range(nb):
                 has[f, r] = False
                 if adj[t, r, nb + f]:
-                    if faulty_message(fcode, fparams, ffactor, fault_u, t, f, r, y, mbuf):
+                    if faulty_message(
+                        fcode, fparams, ffactor, fault_u, t, f, r, y, x, adj[t], prev, mbuf
+                    ):
                         has[f, r] = True
                         msg[f, r] = mbuf
         rec = rec_every > 0 and t % rec_every == 0
@@ -298,6 +301,12 @@ def run_kernel(
                         recF[ri, f, r] = msg[f, r]
                     else:
                         recF[ri, f, r] = np.nan
+        for f in range(nf):
+            for r in range(nb):
+                if has[f, r]:
+                    prev[f, r] = msg[f, r]
+                else:
+                    prev[f, r] = np.nan
         x, xn = xn, x
     return x, 0, -1, -1, n_approx, max_viol
 

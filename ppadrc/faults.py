@@ -73,10 +73,15 @@ def draw_fault_randomness(
 
 
 @njit(cache=True)
-def faulty_message(code, params, factor, U, t, f, r, y, out):
+def faulty_message(code, params, factor, U, t, f, r, y, x, adj_t, prev, out):
     """Write faulty agent f's message to recipient r at round t into ``out``; False if silent.
 
-    y: (n̄, d) transmitted noisy states of the round (what an omniscient attacker observes).
+    Observation model (the arguments an adversary may read):
+    y: (n̄, d) transmitted noisy states y(t) of the round (rushing: seen before it sends);
+    adj_t: (n, n) graph G(t); prev: (max(|F|, 1), n̄, d) the faulty agents' own messages of round
+    t − 1 (NaN where none was sent, all NaN at t = 0); U: its own random draws. x: (n̄, d) the
+    true states x(t) — readable only by rules of the separate, labelled ``true_states`` threat
+    model (none of the six kinds above reads it).
     """
     d = out.shape[0]
     if code == 5:
@@ -118,14 +123,28 @@ def faulty_message(code, params, factor, U, t, f, r, y, out):
     return True
 
 
-def messages_for_round(strategy: dict, U: np.ndarray, t: int, y: np.ndarray, n_faulty: int):
-    """All messages of a round as a (|F|, n̄, d) array (NaN where silent); reference helper."""
+def messages_for_round(
+    strategy: dict,
+    U: np.ndarray,
+    t: int,
+    y: np.ndarray,
+    n_faulty: int,
+    x: np.ndarray | None = None,
+    adj_t: np.ndarray | None = None,
+    prev: np.ndarray | None = None,
+):
+    """All messages of a round as a (|F|, n̄, d) array (NaN where silent); reference helper.
+    x defaults to y, adj_t to the complete graph, prev to no previous messages."""
     nb, d = y.shape
     code, params, factor = strategy_arrays(strategy, d)
     out = np.full((n_faulty, nb, d), np.nan)
     buf = np.empty(d)
+    x = y if x is None else x
+    n = nb + n_faulty
+    adj_t = np.ones((n, n), dtype=np.bool_) if adj_t is None else adj_t
+    prev = np.full((max(n_faulty, 1), nb, d), np.nan) if prev is None else prev
     for f in range(n_faulty):
         for r in range(nb):
-            if faulty_message(code, params, factor, U, t, f, r, y, buf):
+            if faulty_message(code, params, factor, U, t, f, r, y, x, adj_t, prev, buf):
                 out[f, r] = buf
     return out

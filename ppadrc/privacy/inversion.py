@@ -32,6 +32,7 @@ class _Buffers:
         nf = n - nb
         cap = n + 1
         self.msg = np.empty((max(nf, 1), nb, d))
+        self.prev = np.full((max(nf, 1), nb, d), np.nan)
         self.has = np.zeros((max(nf, 1), nb), dtype=np.bool_)
         self.mbuf = np.empty(d)
         self.buf = np.empty((cap, d))
@@ -48,6 +49,7 @@ class _Buffers:
     def args(self):
         return (
             self.msg,
+            self.prev,
             self.has,
             self.mbuf,
             self.buf,
@@ -79,6 +81,7 @@ def _step(
     noisy,
     xn,
     msg,
+    prev,
     has,
     mbuf,
     buf,
@@ -110,9 +113,17 @@ def _step(
         for r in range(nb):
             has[f, r] = False
             if adj[t, r, nb + f]:
-                if faulty_message(fcode, fparams, ffactor, fault_u, t, f, r, y, mbuf):
+                if faulty_message(
+                    fcode, fparams, ffactor, fault_u, t, f, r, y, x, adj[t], prev, mbuf
+                ):
                     has[f, r] = True
                     msg[f, r] = mbuf
+    for f in range(nf):
+        for r in range(nb):
+            if has[f, r]:
+                prev[f, r] = msg[f, r]
+            else:
+                prev[f, r] = np.nan
     for i in range(nb):
         m = 0
         for j in range(nb):
@@ -155,6 +166,7 @@ def _invert_kernel(
     noisy,
     X,
     msg,
+    prev,
     has,
     mbuf,
     buf,
@@ -189,6 +201,7 @@ def _invert_kernel(
             noisy,
             xn,
             msg,
+            prev,
             has,
             mbuf,
             buf,
