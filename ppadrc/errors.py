@@ -73,3 +73,13 @@ class HypothesisViolation(PPADRCError):
             m = _NAMED.match(message)
             parameter = m.group(1) if m else None
         super().__init__(message, parameter=parameter)
+
+
+def reject_unknown(obj: Any, allowed: Any, prefix: str) -> None:
+    """ParameterError unless ``obj`` is a dict whose keys all lie in ``allowed``; the error
+    names the first unknown field as ``prefix + key``."""
+    if not isinstance(obj, dict):
+        raise ParameterError(prefix.rstrip("."), f"must be an object; got {type(obj).__name__}")
+    unknown = sorted(set(obj) - set(allowed))
+    if unknown:
+        raise ParameterError(f"{prefix}{unknown[0]}", f"unknown field; allowed: {sorted(allowed)}")

@@ -31,9 +31,69 @@ G(t) (``adj[t, r, f]``); the rule above is evaluated for those.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from numba import njit
+
+from .errors import ParameterError, reject_unknown
+
+FAULT_KINDS = (
+    "fixed",
+    "uniform_box",
+    "equivocate",
+    "adaptive_target",
+    "adaptive_outward",
+    "silent",
+)
+
+#: the parameters each kind accepts (scenario ``faulty.strategy``)
+STRATEGY_FIELDS = {
+    "fixed": ("point",),
+    "uniform_box": ("low", "high"),
+    "equivocate": ("points",),
+    "adaptive_target": ("target", "factor"),
+    "adaptive_outward": ("factor",),
+    "silent": (),
+}
+
+
+def _finite(x: Any) -> bool:
+    return isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def validate_strategy(strat: Any, d: int) -> None:
+    """Check a scenario's ``faulty.strategy`` for dimension d; ParameterError naming the field."""
+    if not isinstance(strat, dict):
+        raise ParameterError("faulty.strategy", f"must be an object; got {type(strat).__name__}")
+    kind = strat.get("kind")
+    if kind not in FAULT_KINDS:
+        raise ParameterError("faulty.strategy.kind", f"must be one of {FAULT_KINDS}; got {kind!r}")
+    reject_unknown(strat, ("kind", *STRATEGY_FIELDS[kind]), "faulty.strategy.")
+
+    def vec(key: str) -> None:
+        v = np.asarray(strat.get(key), dtype=float)
+        if v.shape != (d,) or not np.all(np.isfinite(v)):
+            raise ParameterError(f"faulty.strategy.{key}", f"must be a finite {d}-vector")
+
+    if kind == "fixed":
+        vec("point")
+    elif kind == "uniform_box":
+        vec("low")
+        vec("high")
+        if np.any(np.asarray(strat["low"]) > np.asarray(strat["high"])):
+            raise ParameterError("faulty.strategy.low", "must be <= high componentwise")
+    elif kind == "equivocate":
+        pts = np.asarray(strat.get("points"), dtype=float)
+        if pts.ndim != 2 or pts.shape[1] != d or pts.shape[0] < 1 or not np.all(np.isfinite(pts)):
+            raise ParameterError("faulty.strategy.points", f"must be a finite (k, {d}) array")
+    elif kind == "adaptive_target":
+        vec("target")
+    if kind in ("adaptive_target", "adaptive_outward"):
+        fac = strat.get("factor", 2.0)
+        if not _finite(fac):
+            raise ParameterError("faulty.strategy.factor", "must be finite")
+
 
 KIND_CODES = {
     "fixed": 0,

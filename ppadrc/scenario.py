@@ -62,18 +62,11 @@ from typing import Any
 
 import numpy as np
 
-from .errors import HypothesisViolation, ParameterError
+from .errors import HypothesisViolation, ParameterError, reject_unknown
+from .faults import FAULT_KINDS, STRATEGY_FIELDS, validate_strategy  # noqa: F401 (re-exported)
 
 SCHEMA = "ppadrc.scenario/v1"
 
-FAULT_KINDS = (
-    "fixed",
-    "uniform_box",
-    "equivocate",
-    "adaptive_target",
-    "adaptive_outward",
-    "silent",
-)
 GRAPH_KINDS = (
     "complete",
     "ring",
@@ -109,22 +102,6 @@ FIELDS = (
     "allow_violations",
     "notes",
 )
-STRATEGY_FIELDS = {
-    "fixed": ("point",),
-    "uniform_box": ("low", "high"),
-    "equivocate": ("points",),
-    "adaptive_target": ("target", "factor"),
-    "adaptive_outward": ("factor",),
-    "silent": (),
-}
-
-
-def _reject_unknown(obj: Any, allowed: Any, prefix: str) -> None:
-    if not isinstance(obj, dict):
-        raise ParameterError(prefix.rstrip("."), f"must be an object; got {type(obj).__name__}")
-    unknown = sorted(set(obj) - set(allowed))
-    if unknown:
-        raise ParameterError(f"{prefix}{unknown[0]}", f"unknown field; allowed: {sorted(allowed)}")
 
 
 def _strict_bool(data: dict[str, Any], key: str, default: bool) -> bool:
@@ -239,7 +216,7 @@ class Scenario:
             raise ParameterError("scenario", f"must be a JSON object; got {type(data).__name__}")
         if data.get("schema") != SCHEMA:
             raise ParameterError("schema", f"expected {SCHEMA!r}; got {data.get('schema')!r}")
-        _reject_unknown(data, FIELDS, "")
+        reject_unknown(data, FIELDS, "")
         for key in ("faulty", "graph", "noise", "step_size", "notes"):
             if key in data and not isinstance(data[key], dict):
                 raise ParameterError(key, f"must be an object; got {type(data[key]).__name__}")
@@ -300,7 +277,7 @@ class Scenario:
             raise ParameterError("iterations", f"T must be >= 1; got {self.iterations}")
         if self.runs < 1:
             raise ParameterError("runs", f"must be >= 1; got {self.runs}")
-        _reject_unknown(self.noise, ("scale", "decay", "dims"), "noise.")
+        reject_unknown(self.noise, ("scale", "decay", "dims"), "noise.")
         lam = self.noise.get("scale")
         ups = self.noise.get("decay")
         if not _finite(lam) or lam < 0:
@@ -312,7 +289,7 @@ class Scenario:
             raise ParameterError("noise.dims", f"must be distinct indices in [0, {d}); got {dims}")
         ss = self.step_size
         kind = ss.get("kind")
-        _reject_unknown(
+        reject_unknown(
             ss,
             ("kind", "gamma_l", "gamma_m") + (("value",) if kind == "constant" else ()),
             "step_size.",
@@ -353,46 +330,11 @@ class Scenario:
 
     def _validate_faulty(self) -> None:
         f = self.faulty
-        _reject_unknown(f, ("count", "strategy"), "faulty.")
+        reject_unknown(f, ("count", "strategy"), "faulty.")
         cnt = f.get("count", 0)
         if not isinstance(cnt, int) or cnt < 0:
             raise ParameterError("faulty.count", f"must be an int >= 0; got {cnt!r}")
-        strat = f.get("strategy", {"kind": "silent"})
-        kind = strat.get("kind")
-        if kind not in FAULT_KINDS:
-            raise ParameterError(
-                "faulty.strategy.kind", f"must be one of {FAULT_KINDS}; got {kind!r}"
-            )
-        _reject_unknown(strat, ("kind", *STRATEGY_FIELDS[kind]), "faulty.strategy.")
-        d = self.dimension
-
-        def vec(key: str) -> None:
-            v = np.asarray(strat.get(key), dtype=float)
-            if v.shape != (d,) or not np.all(np.isfinite(v)):
-                raise ParameterError(f"faulty.strategy.{key}", f"must be a finite {d}-vector")
-
-        if kind == "fixed":
-            vec("point")
-        elif kind == "uniform_box":
-            vec("low")
-            vec("high")
-            if np.any(np.asarray(strat["low"]) > np.asarray(strat["high"])):
-                raise ParameterError("faulty.strategy.low", "must be <= high componentwise")
-        elif kind == "equivocate":
-            pts = np.asarray(strat.get("points"), dtype=float)
-            if (
-                pts.ndim != 2
-                or pts.shape[1] != d
-                or pts.shape[0] < 1
-                or not np.all(np.isfinite(pts))
-            ):
-                raise ParameterError("faulty.strategy.points", f"must be a finite (k, {d}) array")
-        elif kind == "adaptive_target":
-            vec("target")
-        if kind in ("adaptive_target", "adaptive_outward"):
-            fac = strat.get("factor", 2.0)
-            if not _finite(fac):
-                raise ParameterError("faulty.strategy.factor", "must be finite")
+        validate_strategy(f.get("strategy", {"kind": "silent"}), self.dimension)
 
 
 def _finite(x: Any) -> bool:
