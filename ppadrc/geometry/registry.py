@@ -117,7 +117,7 @@ def register(alg: CenterpointAlgorithm) -> CenterpointAlgorithm:
     return alg
 
 
-_IMPLEMENTATIONS = ("exact", "exact2d", "radon", "tverberg")
+_IMPLEMENTATIONS = ("exact", "exact2d", "radon", "tverberg", "median")
 
 
 def _ensure_loaded() -> None:
