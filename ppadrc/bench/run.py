@@ -1,0 +1,272 @@
+"""Run a benchmark spec: every (algorithm, d, n, distribution) cell, timed and depth-checked.
+
+For each cell (n ascending within (algorithm, d, distribution)):
+
+1. skipped, with the reason, if the registry refuses (d not in ``dims``, n > ``max_n``, or the
+   algorithm raises ``ParameterError`` on the warm-up set, e.g. a cost limit inside it), or if a
+   smaller n of the same (algorithm, d, distribution) already took > ``max_call_seconds``;
+2. one warm-up call on its own set (numba compilation, caches), timed and reported separately;
+3. ``repeats`` timed calls (``time.perf_counter``), each on its own set with its own seed,
+   stopped early (and said so) once they used repeats * max_call_seconds; a call raising
+   ``DegenerateInputError`` is counted as a declared refusal and not timed;
+4. the exact depth of every returned point (unless ``depth_skip_reason``), min / median as
+   fractions of n beside g(n, d)/n (with its probability) and ceil(n/(d+1))/n;
+5. batched throughput where the algorithm has ``compute_batch``;
+6. the guarantee check (:mod:`ppadrc.bench.guarantee`); a refuted cell gets a report.
+
+The result is JSON-able, schema ``ppadrc.bench/v1``.
+"""
+
+from __future__ import annotations
+
+import math
+import platform
+import time
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from ..errors import DegenerateInputError, ParameterError
+from .cases import WARMUP, algorithm_seed, make_batch, make_points
+from .depth_eval import depth_skip_reason, depth_summary, exact_depths
+from .guarantee import check_cell, report_filename, report_for
+from .spec import BenchSpec, validate
+from .timing import summarize_times, timed
+
+SCHEMA = "ppadrc.bench/v1"
+
+
+def _resolve(spec: BenchSpec, extra: dict[str, Any] | None) -> dict[str, Any]:
+    from ..geometry.registry import algorithms
+
+    reg = algorithms()
+    out = {}
+    for name in spec.algorithm_names():
+        out[name] = extra[name] if extra and name in extra else reg[name]
+    return out
+
+
+def _caller(alg: Any) -> Callable[[np.ndarray, int], np.ndarray]:
+    """Call ``alg`` on one set with an int seed; registered algorithms go through the public
+    ``centerpoint`` (validation included, ``verify=False``: the depth is evaluated apart)."""
+    from ..geometry.registry import algorithms, centerpoint
+
+    if algorithms().get(alg.name) is alg:
+        return lambda pts, seed: centerpoint(pts, alg.name, rng=seed, verify=False).point
+
+    def call(pts: np.ndarray, seed: int) -> np.ndarray:
+        p, _ = alg.compute(pts, np.random.default_rng(seed))
+        return np.asarray(p, dtype=np.float64).reshape(pts.shape[1])
+
+    return call
+
+
+def _refusal(alg: Any, n: int, d: int) -> str | None:
+    if alg.dims is not None and d not in alg.dims:
+        return f"registry: {alg.name!r} supports d in {list(alg.dims)}"
+    if alg.max_n is not None and n > alg.max_n:
+        return f"registry: {alg.name!r} is limited to n <= {alg.max_n}"
+    return None
+
+
+def _batch(alg: Any, spec: BenchSpec, dist: str, n: int, d: int, per_call: float | None):
+    """Batched throughput of one ``centerpoint_batch`` call, or why it was not measured."""
+    from ..geometry.registry import algorithms, centerpoint_batch
+
+    if alg.compute_batch is None:
+        return {"status": "skipped", "reason": "no compute_batch"}, []
+    size = min(spec.batch_size, spec.batch_max_points // n)
+    if per_call:  # keep the batch within about repeats * max_call_seconds of per-call time
+        size = min(size, int(spec.repeats * spec.max_call_seconds / per_call))
+    if size < 2:
+        return {"status": "skipped", "reason": "batch budget allows < 2 sets"}, []
+    sets = make_batch(dist, n, d, spec.seed, size)
+    registered = algorithms().get(alg.name) is alg
+
+    def call(b):
+        if registered:
+            return centerpoint_batch(b, alg.name, rng=spec.seed)
+        return alg.compute_batch(b, np.random.default_rng(spec.seed))
+
+    try:
+        _, t_warm = timed(lambda: call(sets[:2]))
+        (_, deps), t = timed(lambda: call(sets))
+    except (ParameterError, DegenerateInputError) as exc:
+        return {"status": "skipped", "reason": f"{type(exc).__name__}: {exc}"[:300]}, []
+    out = {
+        "status": "ok",
+        "sets": size,
+        "warmup_s": t_warm,
+        "seconds": t,
+        "sets_per_s": size / t if t > 0 else math.inf,
+        "s_per_set": t / size,
+        "speedup_vs_calls": (per_call / (t / size)) if per_call and t > 0 else None,
+    }
+    return out, [int(v) for v in np.asarray(deps)]
+
+
+def run_cell(
+    alg: Any, spec: BenchSpec, d: int, n: int, dist: str
+) -> tuple[dict[str, Any], dict[str, Any] | None, list[int]]:
+    """Measure one cell: (cell JSON, worst (points, seed) or None, all exact depths)."""
+    cell: dict[str, Any] = {"algorithm": alg.name, "d": d, "n": n, "distribution": dist}
+    g = int(alg.guarantee(n, d))
+    cell.update(guarantee=g, guarantee_probability=alg.probability)
+    call = _caller(alg)
+    try:
+        warm = make_points(dist, n, d, spec.seed, WARMUP)
+        _, cell["warmup_s"] = timed(lambda: call(warm, 0))
+    except ParameterError as exc:
+        cell.update(status="skipped", skip_reason=f"algorithm refused: {exc}"[:300])
+        return cell, None, []
+    except DegenerateInputError:
+        cell["warmup_s"] = None  # declared refusal on the warm-up set; the repeats still run
+    times, sets, seeds, centres = [], [], [], []
+    degenerate: list[str] = []
+    budget = spec.repeats * spec.max_call_seconds
+    for r in range(spec.repeats):
+        pts = make_points(dist, n, d, spec.seed, r)
+        seed = algorithm_seed(spec.seed, alg.name, dist, d, n, r)
+        try:
+            p, t = timed(lambda pts=pts, seed=seed: call(pts, seed))
+        except DegenerateInputError as exc:
+            degenerate.append(str(exc)[:200])
+            continue
+        times.append(t)
+        sets.append(pts)
+        seeds.append(seed)
+        centres.append(p)
+        if sum(times) > budget and r + 1 < spec.repeats:
+            cell["stopped_early"] = f"after {r + 1} repeats: {sum(times):.3g} s > {budget:.3g} s"
+            break
+    cell.update(status="ok", time=summarize_times(times), degenerate=len(degenerate))
+    if degenerate:
+        cell["degenerate_example"] = degenerate[0]
+    why = depth_skip_reason(spec, n, d)
+    depths: list[int] = []
+    worst = None
+    if why is None and centres:
+        depths, t_depth = timed(lambda: exact_depths(sets, centres))
+        cell["depth_eval_s"] = t_depth
+        k = int(np.argmin(depths))
+        worst = {"points": sets[k].tolist(), "seed": seeds[k]}
+    cell["depth"] = depth_summary(depths, n, d, g)
+    if why is not None:
+        cell["depth"]["skipped"] = why
+    batch, batch_depths = _batch(alg, spec, dist, n, d, cell["time"]["median_s"])
+    if why is not None:
+        batch_depths = []  # the batch kernels' depths are exact, but keep one rule per cell
+    cell["batch"] = batch
+    if batch_depths:
+        cell["batch"]["depth"] = depth_summary(batch_depths, n, d, g)
+    return cell, worst, depths + batch_depths
+
+
+def run_bench(
+    spec: BenchSpec,
+    *,
+    progress: bool = True,
+    extra_algorithms: dict[str, Any] | None = None,
+    reports_dir: str | None = None,
+) -> dict[str, Any]:
+    """Run every cell of ``spec`` plus the side-by-side ratios; return ``ppadrc.bench/v1`` JSON.
+
+    ``extra_algorithms``: algorithm objects (``CenterpointAlgorithm``-like) by name, used in
+    place of registry entries (tests). ``reports_dir``: where refuted cells' reports are written
+    (``None``: kept in the result only).
+    """
+    from tqdm import tqdm
+
+    from ..claims.report import write_report
+    from .crosscheck import baseline_vs_batched, depth_vs_datadepth
+
+    validate(spec, extra_algorithms)
+    algs = _resolve(spec, extra_algorithms)
+    grid = [
+        (name, d, dist, n)
+        for name in algs
+        for d in spec.dims
+        for dist in spec.distributions
+        for n in sorted(spec.ns)
+    ]
+    total = len(grid) + len(spec.crosscheck) + len(spec.baseline)
+    bar = tqdm(total=total, disable=not progress, desc="bench", unit="cell")
+    cells, checks = [], []
+    too_slow: dict[tuple[str, int, str], str] = {}
+    t0 = time.perf_counter()
+    for name, d, dist, n in grid:
+        alg = algs[name]
+        bar.set_postfix_str(f"{name} d={d} n={n} {dist}")
+        reason = _refusal(alg, n, d) or too_slow.get((name, d, dist))
+        if reason is not None:
+            cells.append(
+                {
+                    "algorithm": name,
+                    "d": d,
+                    "n": n,
+                    "distribution": dist,
+                    "status": "skipped",
+                    "skip_reason": reason,
+                }
+            )
+            bar.update()
+            continue
+        cell, worst, depths = run_cell(alg, spec, d, n, dist)
+        cells.append(cell)
+        checks.append((alg, cell, worst, depths))
+        med = cell.get("time", {}).get("median_s")
+        if med is not None and med > spec.max_call_seconds:
+            too_slow[(name, d, dist)] = (
+                f"n={n} already took {med:.3g} s per call > max_call_seconds="
+                f"{spec.max_call_seconds}"
+            )
+        bar.update()
+    # guarantee checks: Bonferroni over the randomized cells whose depths were evaluated
+    k_random = sum(1 for alg, _, _, dep in checks if alg.probability is not None and dep)
+    alpha_cell = spec.alpha / k_random if k_random else None
+    refuted = []
+    for alg, cell, worst, depths in checks:
+        status, ev = check_cell(depths, cell["guarantee"], alg.probability, alpha_cell)
+        cell["check"] = {"status": status}
+        if ev is not None:
+            cell["check"].update(margin=ev.margin, alpha=ev.alpha, trials=ev.n)
+        if status == "refuted":
+            rep = report_for(alg, cell, ev, worst, spec.to_json())
+            fname = report_filename(cell)
+            cell["check"]["report"] = f"reports/{fname}"
+            refuted.append({"cell": cell["check"]["report"], "report": rep})
+            if reports_dir is not None:
+                write_report(rep, f"{reports_dir}/{fname}")
+    side: dict[str, list] = {"depth_vs_datadepth": [], "baseline_vs_batched": []}
+    for d, n, q in spec.crosscheck:
+        bar.set_postfix_str(f"data-depth d={d} n={n}")
+        side["depth_vs_datadepth"].append(depth_vs_datadepth(d, n, q, spec.seed))
+        bar.update()
+    for name, d, n, sets in spec.baseline:
+        bar.set_postfix_str(f"LP baseline vs {name} d={d} n={n}")
+        side["baseline_vs_batched"].append(baseline_vs_batched(name, d, n, sets, spec.seed))
+        bar.update()
+    bar.close()
+    return {
+        "schema": SCHEMA,
+        "spec": spec.to_json(),
+        "algorithms": {name: _describe(a) for name, a in algs.items()},
+        "cells": cells,
+        "side_by_side": side,
+        "guarantee_checks": {
+            "alpha": spec.alpha,
+            "randomized_cells": k_random,
+            "alpha_per_randomized_cell": alpha_cell,
+            "refuted": [r["cell"] for r in refuted],
+        },
+        "refuted_reports": refuted,
+        "wall_s": time.perf_counter() - t0,
+        "machine": {"python": platform.python_version(), "processor": platform.machine()},
+    }
+
+
+def _describe(alg: Any) -> dict[str, Any]:
+    if hasattr(alg, "describe"):
+        return alg.describe()
+    return {"name": alg.name}

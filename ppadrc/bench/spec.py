@@ -1,0 +1,203 @@
+"""The benchmark specification as plain data (``ppadrc.bench_spec/v1``) and its validation.
+
+A spec names the algorithms (registry names), the dimensions d, the set sizes n, the point
+distributions, the number of timed repeats per cell and the master seed. Every point set of a
+run is a pure function of (seed, distribution, d, n, repeat) (:mod:`ppadrc.bench.cases`), so two
+runs of the same spec measure the same inputs.
+
+Limits that keep a run bounded are data too, and each is reported when it skips a cell:
+
+* ``depth_max_n[d]``: the largest n whose returned points get an exact depth evaluation
+  (:func:`ppadrc.geometry.depth.halfspace_depth` costs O(n log n) per query in 2-D,
+  O(n^{d-1} log n) for d >= 3 and is implemented for d <= 4 only); larger cells are timed but
+  their depth is recorded as skipped, with this reason.
+* ``max_call_seconds``: once one call of an algorithm took longer than this at some n, the
+  larger n of the same (algorithm, d, distribution) are skipped (recorded, with the time that
+  caused it). This is the only timing-dependent decision of a run and it only drops cells.
+* ``batch_size`` / ``batch_max_points``: sets per batched call (``centerpoint_batch``), capped so
+  that batch_size * n <= batch_max_points.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+from ..errors import ParameterError
+
+SPEC_SCHEMA = "ppadrc.bench_spec/v1"
+
+DISTRIBUTIONS = (
+    "gaussian",
+    "uniform",
+    "moment",
+    "clustered",
+    "duplicates",
+    "near_degenerate",
+)
+
+#: default largest n with an exact depth evaluation of the returned points, per d
+DEFAULT_DEPTH_MAX_N = {1: 100_000, 2: 10_000, 3: 1_000, 4: 200}
+
+
+@dataclass(frozen=True)
+class BenchSpec:
+    """One benchmark run as data (see the module docstring).
+
+    algorithms: registry names, or ``None`` for every registered algorithm.
+    dims: the dimensions d.  ns: the set sizes n (each >= 1).
+    distributions: names from ``DISTRIBUTIONS``.  repeats: timed calls per cell (>= 1), each on
+    its own point set.  seed: master seed (non-negative int).
+    alpha: family-wise level of the guarantee checks of randomized algorithms (Bonferroni over
+    their cells).
+    """
+
+    algorithms: tuple[str, ...] | None = None
+    dims: tuple[int, ...] = (2, 3, 4, 6)
+    ns: tuple[int, ...] = (5, 10, 30, 100, 300, 1000, 3000, 10000)
+    distributions: tuple[str, ...] = DISTRIBUTIONS
+    repeats: int = 5
+    seed: int = 0
+    alpha: float = 0.01
+    max_call_seconds: float = 2.0
+    batch_size: int = 200
+    batch_max_points: int = 20_000
+    depth_max_n: dict[int, int] = field(default_factory=lambda: dict(DEFAULT_DEPTH_MAX_N))
+    #: (d, n, queries) rows of the exact-depth comparison with data-depth
+    crosscheck: tuple[tuple[int, int, int], ...] = ((2, 1000, 200), (3, 1000, 20), (4, 200, 5))
+    #: (algorithm, d, n, sets) rows of the LP-per-call baseline against a batched kernel
+    baseline: tuple[tuple[str, int, int, int], ...] = (("exact2d", 2, 10, 2000),)
+
+    def to_json(self) -> dict[str, Any]:
+        out = asdict(self)
+        out["schema"] = SPEC_SCHEMA
+        out["depth_max_n"] = {str(k): v for k, v in self.depth_max_n.items()}
+        for k in ("algorithms", "dims", "ns", "distributions"):
+            if out[k] is not None:
+                out[k] = list(out[k])
+        out["crosscheck"] = [list(r) for r in self.crosscheck]
+        out["baseline"] = [list(r) for r in self.baseline]
+        return out
+
+    @classmethod
+    def from_json(cls, data: dict[str, Any]) -> BenchSpec:
+        if not isinstance(data, dict):
+            raise ParameterError("spec", f"expected a JSON object; got {type(data).__name__}")
+        data = dict(data)
+        schema = data.pop("schema", SPEC_SCHEMA)
+        if schema != SPEC_SCHEMA:
+            raise ParameterError("spec", f"expected schema {SPEC_SCHEMA!r}; got {schema!r}")
+        known = set(cls.__dataclass_fields__)
+        unknown = sorted(set(data) - known)
+        if unknown:
+            raise ParameterError(f"spec.{unknown[0]}", f"unknown field; known: {sorted(known)}")
+        for k in ("algorithms", "dims", "ns", "distributions"):
+            if data.get(k) is not None:
+                data[k] = tuple(data[k])
+        for k in ("crosscheck", "baseline"):
+            if k in data:
+                if not isinstance(data[k], list | tuple):
+                    raise ParameterError(k, "expected a list of rows")
+                data[k] = tuple(tuple(r) if isinstance(r, list | tuple) else r for r in data[k])
+        if "depth_max_n" in data:
+            dm = data["depth_max_n"]
+            if not isinstance(dm, dict):
+                raise ParameterError("depth_max_n", "expected an object {d: n}")
+            try:
+                data["depth_max_n"] = {int(k): v for k, v in dm.items()}
+            except ValueError:
+                raise ParameterError("depth_max_n", "keys must be integers d") from None
+        return validate(cls(**data))
+
+    def algorithm_names(self) -> tuple[str, ...]:
+        from ..geometry.registry import algorithms
+
+        return tuple(algorithms()) if self.algorithms is None else self.algorithms
+
+
+def _ints(name: str, values, lo: int) -> tuple[int, ...]:
+    if isinstance(values, str | bytes) or not hasattr(values, "__iter__"):
+        raise ParameterError(name, f"expected a list of integers; got {values!r}")
+    out = []
+    for v in values:
+        if isinstance(v, bool) or not isinstance(v, int):
+            raise ParameterError(name, f"expected integers; got {v!r}")
+        if v < lo:
+            raise ParameterError(name, f"every value must be >= {lo}; got {v}")
+        out.append(int(v))
+    if not out:
+        raise ParameterError(name, "must not be empty")
+    if len(set(out)) != len(out):
+        raise ParameterError(name, f"duplicate values in {out}")
+    return tuple(out)
+
+
+def _pos_int(v) -> bool:
+    return isinstance(v, int) and not isinstance(v, bool) and v >= 1
+
+
+def validate(spec: BenchSpec, extra: dict[str, Any] | None = None) -> BenchSpec:
+    """Check every field; ParameterError naming the field otherwise. Also checks that every
+    named algorithm exists and supports every requested d (a cell the registry refuses for
+    cost, e.g. n above ``max_n``, is skipped at run time instead, with the reason).
+    ``extra``: algorithm objects by name that are not in the registry (tests)."""
+    from ..geometry.registry import get_algorithm
+
+    dims = _ints("d", spec.dims, 1)
+    _ints("n", spec.ns, 1)
+    if isinstance(spec.distributions, str) or not spec.distributions:
+        raise ParameterError("distributions", "expected a non-empty list of names")
+    for dist in spec.distributions:
+        if dist not in DISTRIBUTIONS:
+            raise ParameterError(
+                "distributions", f"unknown distribution {dist!r}; known: {list(DISTRIBUTIONS)}"
+            )
+    if len(set(spec.distributions)) != len(spec.distributions):
+        raise ParameterError("distributions", "duplicate names")
+    if spec.algorithms is not None:
+        if isinstance(spec.algorithms, str) or not spec.algorithms:
+            raise ParameterError("algorithms", "expected a non-empty list of registry names")
+        for name in spec.algorithms:
+            if extra and name in extra:
+                alg = extra[name]
+            else:
+                try:
+                    alg = get_algorithm(name)
+                except ParameterError as exc:
+                    raise ParameterError("algorithms", str(exc).split(": ", 1)[-1]) from None
+            bad = [d for d in dims if alg.dims is not None and d not in alg.dims]
+            if bad:
+                raise ParameterError(
+                    "d", f"algorithm {name!r} supports d in {list(alg.dims)}; got d={bad}"
+                )
+    for name, v, lo in (("repeats", spec.repeats, 1), ("batch_size", spec.batch_size, 1)):
+        if isinstance(v, bool) or not isinstance(v, int) or v < lo:
+            raise ParameterError(name, f"must be an integer >= {lo}; got {v!r}")
+    if isinstance(spec.seed, bool) or not isinstance(spec.seed, int) or spec.seed < 0:
+        raise ParameterError("seed", f"must be a non-negative integer; got {spec.seed!r}")
+    if not isinstance(spec.alpha, int | float) or not 0.0 < float(spec.alpha) < 1.0:
+        raise ParameterError("alpha", f"must lie in (0, 1); got {spec.alpha!r}")
+    if not isinstance(spec.max_call_seconds, int | float) or not spec.max_call_seconds > 0:
+        raise ParameterError("max_call_seconds", f"must be > 0; got {spec.max_call_seconds!r}")
+    bmp = spec.batch_max_points
+    if isinstance(bmp, bool) or not isinstance(bmp, int) or bmp < 1:
+        raise ParameterError("batch_max_points", f"must be an integer >= 1; got {bmp!r}")
+    for row in spec.crosscheck:
+        if not (isinstance(row, tuple) and len(row) == 3 and all(_pos_int(v) for v in row)):
+            raise ParameterError(
+                "crosscheck", f"rows are (d, n, queries) integers >= 1; got {row!r}"
+            )
+    for row in spec.baseline:
+        ok = isinstance(row, tuple) and len(row) == 4 and all(_pos_int(v) for v in row[1:])
+        if not ok or not isinstance(row[0], str):
+            raise ParameterError("baseline", f"rows are (algorithm, d, n, sets); got {row!r}")
+        try:
+            get_algorithm(row[0])
+        except ParameterError as exc:
+            raise ParameterError("baseline", str(exc).split(": ", 1)[-1]) from None
+    if not isinstance(spec.depth_max_n, dict):
+        raise ParameterError("depth_max_n", "expected a mapping {d: n}")
+    for d, m in spec.depth_max_n.items():
+        if isinstance(m, bool) or not isinstance(m, int) or m < 0:
+            raise ParameterError("depth_max_n", f"d={d}: must be an integer >= 0; got {m!r}")
+    return spec

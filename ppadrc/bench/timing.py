@@ -1,0 +1,36 @@
+"""Wall-clock timing with ``time.perf_counter`` (median and interquartile range).
+
+Timing is measurement, never a test condition: nothing in the suite asserts on these numbers.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+
+def timed(fn: Callable[[], Any]) -> tuple[Any, float]:
+    """(fn(), elapsed seconds) of one call."""
+    t0 = time.perf_counter()
+    out = fn()
+    return out, time.perf_counter() - t0
+
+
+def summarize_times(times: list[float]) -> dict[str, Any]:
+    """Median, quartiles and IQR (numpy's linear interpolation) of per-call times in seconds."""
+    if not times:
+        return {"n": 0, "median_s": None, "q1_s": None, "q3_s": None, "iqr_s": None}
+    t = np.asarray(times, dtype=np.float64)
+    q1, med, q3 = (float(v) for v in np.percentile(t, [25, 50, 75]))
+    return {
+        "n": int(t.size),
+        "median_s": med,
+        "q1_s": q1,
+        "q3_s": q3,
+        "iqr_s": q3 - q1,
+        "min_s": float(t.min()),
+        "max_s": float(t.max()),
+    }
