@@ -26,6 +26,30 @@ coordinate (k = 0..d-1); ȳ_k = (Σ_j y_jk) / n̄ with the sum taken in ascendin
 
 ``factor`` defaults to 2.0. A faulty agent sends only to the normal agents it is linked to in
 G(t) (``adj[t, r, f]``); the rule above is evaluated for those.
+
+Parametrized family (for the adversary search, :mod:`ppadrc.adversary`):
+
+6/7 ``linear``         a per-recipient, per-round affine function of what the adversary observes.
+                       Fields: ``deviation`` W (K, d, d), ``direction`` c (K, d), ``offset`` b
+                       (K, d), ``memory`` m (K,) with |m_q| <= 1 (default 0), ``round_shift``
+                       s (int >= 0, default 0), ``min_spread`` (>= 0, default 1e-12) and
+                       ``observes``: ``"transmitted"`` (default, code 6: the paper's threat
+                       model, o = y(t), the round's noisy transmissions, rushing) or
+                       ``"true_states"`` (code 7: a separate, labelled threat model that reads
+                       the true states, o = x(t)). K >= 1 rows, used cyclically: faulty agent f
+                       uses row q = (f·n̄ + r + s·t) mod K for recipient r at round t (so K = n̄
+                       gives each recipient its own row, K = 1 one row for all, s = 1 rotates
+                       rows with the round). With ō_k = (Σ_j o_jk)/n̄ (ascending j from 0.0),
+                       e_k = o_rk - ō_k, σ = max(max_j ‖o_j - ō‖, min_spread) and
+                       p_k = prev_k - ō_k for its own message prev to r of round t - 1
+                       (p = 0 when it sent r none), each coordinate k is, in this order,
+                       a = 0.0; a += W[q, k, l]·e_l for l = 0..d-1;
+                       msg_k = (((ō_k + a) + σ·c[q, k]) + b[q, k]) + m[q]·p_k.
+                       A message with a non-finite coordinate (overflow) is not sent: that
+                       round the agent is silent toward r.
+
+θ of the search is (W, c, b, m) flattened in this order (row-major), see
+:func:`linear_from_theta`.
 """
 
 from __future__ import annotations
@@ -47,6 +71,16 @@ FAULT_KINDS = (
     "silent",
 )
 
+#: parametrized families (accepted in scenarios beside the six built-in kinds above)
+FAMILY_KINDS = ("linear",)
+
+#: every accepted ``faulty.strategy.kind``
+ALL_KINDS = FAULT_KINDS + FAMILY_KINDS
+
+#: what the adversary observes: the paper's model (noisy transmissions) or the separate,
+#: labelled threat model that reads the true states
+OBSERVES = ("transmitted", "true_states")
+
 #: the parameters each kind accepts (scenario ``faulty.strategy``)
 STRATEGY_FIELDS = {
     "fixed": ("point",),
@@ -55,7 +89,19 @@ STRATEGY_FIELDS = {
     "adaptive_target": ("target", "factor"),
     "adaptive_outward": ("factor",),
     "silent": (),
+    "linear": (
+        "observes",
+        "deviation",
+        "direction",
+        "offset",
+        "memory",
+        "round_shift",
+        "min_spread",
+    ),
 }
+
+#: default ``min_spread`` of the linear family (as ``adaptive_target``'s floor)
+LINEAR_MIN_SPREAD = 1e-12
 
 
 def _finite(x: Any) -> bool:
@@ -67,9 +113,12 @@ def validate_strategy(strat: Any, d: int) -> None:
     if not isinstance(strat, dict):
         raise ParameterError("faulty.strategy", f"must be an object; got {type(strat).__name__}")
     kind = strat.get("kind")
-    if kind not in FAULT_KINDS:
-        raise ParameterError("faulty.strategy.kind", f"must be one of {FAULT_KINDS}; got {kind!r}")
+    if kind not in ALL_KINDS:
+        raise ParameterError("faulty.strategy.kind", f"must be one of {ALL_KINDS}; got {kind!r}")
     reject_unknown(strat, ("kind", *STRATEGY_FIELDS[kind]), "faulty.strategy.")
+    if kind == "linear":
+        _validate_linear(strat, d)
+        return
 
     def vec(key: str) -> None:
         v = np.asarray(strat.get(key), dtype=float)
@@ -95,6 +144,99 @@ def validate_strategy(strat: Any, d: int) -> None:
             raise ParameterError("faulty.strategy.factor", "must be finite")
 
 
+def _array(strat: dict, key: str, shape: tuple, what: str) -> np.ndarray:
+    """strat[key] as a finite float array of the given shape; ParameterError naming the field."""
+    name = f"faulty.strategy.{key}"
+    try:
+        v = np.asarray(strat.get(key), dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ParameterError(name, f"must be a finite {what} array of numbers") from None
+    if v.shape != shape or not np.all(np.isfinite(v)):
+        raise ParameterError(
+            name, f"must be a finite {what} array (shape {shape}); got shape {v.shape}"
+        )
+    return v
+
+
+def _validate_linear(strat: dict, d: int) -> None:
+    obs = strat.get("observes", "transmitted")
+    if obs not in OBSERVES:
+        raise ParameterError("faulty.strategy.observes", f"must be one of {OBSERVES}; got {obs!r}")
+    try:
+        w = np.asarray(strat.get("deviation"), dtype=np.float64)
+    except (TypeError, ValueError):
+        w = np.zeros(0)
+    if w.ndim != 3 or w.shape[0] < 1 or w.shape[1:] != (d, d) or not np.all(np.isfinite(w)):
+        raise ParameterError(
+            "faulty.strategy.deviation",
+            f"must be a finite (K, {d}, {d}) array with K >= 1 (one d x d matrix per row); "
+            f"got shape {w.shape}",
+        )
+    K = w.shape[0]
+    _array(strat, "direction", (K, d), f"(K={K}, d={d})")
+    _array(strat, "offset", (K, d), f"(K={K}, d={d})")
+    if "memory" in strat:
+        m = _array(strat, "memory", (K,), f"(K={K},)")
+        if np.any(np.abs(m) > 1.0):
+            raise ParameterError("faulty.strategy.memory", "every |m_q| must be <= 1")
+    sh = strat.get("round_shift", 0)
+    if isinstance(sh, bool) or not isinstance(sh, int) or not 0 <= sh <= 2**31:
+        raise ParameterError("faulty.strategy.round_shift", f"must be an int >= 0; got {sh!r}")
+    ms = strat.get("min_spread", LINEAR_MIN_SPREAD)
+    if not _finite(ms) or ms < 0:
+        raise ParameterError("faulty.strategy.min_spread", f"must be finite and >= 0; got {ms!r}")
+
+
+def linear_rows(strategy: dict) -> int:
+    """K, the number of rows of a ``linear`` strategy."""
+    return int(np.asarray(strategy["deviation"], dtype=np.float64).shape[0])
+
+
+def linear_theta_size(K: int, d: int) -> int:
+    """len(θ) of a ``linear`` strategy with K rows in dimension d: K·(d² + 2d + 1)."""
+    return K * (d * d + 2 * d + 1)
+
+
+def linear_from_theta(
+    theta: Any,
+    K: int,
+    d: int,
+    *,
+    observes: str = "transmitted",
+    round_shift: int = 0,
+    min_spread: float = LINEAR_MIN_SPREAD,
+) -> dict:
+    """The ``linear`` strategy (plain scenario data) of the parameter vector θ = (W, c, b, m)
+    flattened row-major, W (K, d, d), c (K, d), b (K, d), m (K,); validated."""
+    th = np.asarray(theta, dtype=np.float64).ravel()
+    if th.size != linear_theta_size(K, d):
+        raise ParameterError(
+            "theta", f"needs K·(d² + 2d + 1) = {linear_theta_size(K, d)} values; got {th.size}"
+        )
+    a, b_, c_ = K * d * d, K * d * d + K * d, K * d * d + 2 * K * d
+    strat = {
+        "kind": "linear",
+        "observes": observes,
+        "deviation": th[:a].reshape(K, d, d).tolist(),
+        "direction": th[a:b_].reshape(K, d).tolist(),
+        "offset": th[b_:c_].reshape(K, d).tolist(),
+        "memory": th[c_:].tolist(),
+        "round_shift": int(round_shift),
+        "min_spread": float(min_spread),
+    }
+    validate_strategy(strat, d)
+    return strat
+
+
+def linear_to_theta(strategy: dict) -> np.ndarray:
+    """θ of a ``linear`` strategy (inverse of :func:`linear_from_theta`)."""
+    w = np.asarray(strategy["deviation"], dtype=np.float64)
+    K = w.shape[0]
+    m = np.asarray(strategy.get("memory", np.zeros(K)), dtype=np.float64)
+    parts = [w, strategy["direction"], strategy["offset"], m]
+    return np.concatenate([np.asarray(p, dtype=np.float64).ravel() for p in parts])
+
+
 KIND_CODES = {
     "fixed": 0,
     "uniform_box": 1,
@@ -102,6 +244,7 @@ KIND_CODES = {
     "adaptive_target": 3,
     "adaptive_outward": 4,
     "silent": 5,
+    "linear": 6,  # observes "transmitted"; 7: "true_states"
 }
 
 
@@ -109,6 +252,26 @@ def strategy_arrays(strategy: dict, d: int) -> tuple[int, np.ndarray, float]:
     """(kind code, parameter rows (k, d), factor) for the numba kernel."""
     kind = strategy["kind"]
     code = KIND_CODES[kind]
+    if kind == "linear":
+        # rows: 0: [round_shift], 1: [min_spread], then per row q a block of d + 3 rows:
+        # W[q] (d rows), c[q], b[q], [m[q]] (first column)
+        w = np.asarray(strategy["deviation"], dtype=np.float64)
+        K = w.shape[0]
+        params = np.zeros((2 + K * (d + 3), d))
+        params[0, 0] = float(strategy.get("round_shift", 0))
+        params[1, 0] = float(strategy.get("min_spread", LINEAR_MIN_SPREAD))
+        c = np.asarray(strategy["direction"], dtype=np.float64)
+        b = np.asarray(strategy["offset"], dtype=np.float64)
+        m = np.asarray(strategy.get("memory", np.zeros(K)), dtype=np.float64)
+        for q in range(K):
+            o = 2 + q * (d + 3)
+            params[o : o + d] = w[q]
+            params[o + d] = c[q]
+            params[o + d + 1] = b[q]
+            params[o + d + 2, 0] = m[q]
+        if strategy.get("observes", "transmitted") == "true_states":
+            code = 7
+        return code, params, 0.0
     if kind == "fixed":
         params = np.asarray([strategy["point"]], dtype=np.float64)
     elif kind == "uniform_box":
@@ -141,11 +304,13 @@ def faulty_message(code, params, factor, U, t, f, r, y, x, adj_t, prev, out):
     adj_t: (n, n) graph G(t); prev: (max(|F|, 1), n̄, d) the faulty agents' own messages of round
     t − 1 (NaN where none was sent, all NaN at t = 0); U: its own random draws. x: (n̄, d) the
     true states x(t) — readable only by rules of the separate, labelled ``true_states`` threat
-    model (none of the six kinds above reads it).
+    model (none of the six built-in kinds reads it; ``linear`` with code 7 does).
     """
     d = out.shape[0]
     if code == 5:
         return False
+    if code == 6 or code == 7:
+        return _linear_message(params, t, f, r, y if code == 6 else x, prev, out)
     if code == 0:
         out[:] = params[0]
     elif code == 1:
@@ -180,6 +345,41 @@ def faulty_message(code, params, factor, U, t, f, r, y, x, adj_t, prev, out):
         else:
             for k in range(d):
                 out[k] = ybar[k] + factor * (y[r, k] - ybar[k])
+    return True
+
+
+@njit(cache=True)
+def _linear_message(params, t, f, r, o, prev, out):
+    """The ``linear`` rule (module docstring) on the observed states o; False if not finite."""
+    nb, d = o.shape
+    K = (params.shape[0] - 2) // (d + 3)
+    q = (f * nb + r + np.int64(params[0, 0]) * t) % K
+    base = 2 + q * (d + 3)
+    obar = np.zeros(d)
+    for j in range(nb):
+        for k in range(d):
+            obar[k] += o[j, k]
+    for k in range(d):
+        obar[k] /= nb
+    spread = 0.0
+    for j in range(nb):
+        s = 0.0
+        for k in range(d):
+            dv = o[j, k] - obar[k]
+            s += dv * dv
+        spread = max(spread, math.sqrt(s))
+    sig = max(spread, params[1, 0])
+    mem = params[base + d + 2, 0]
+    for k in range(d):
+        a = 0.0
+        for ll in range(d):
+            a += params[base + k, ll] * (o[r, ll] - obar[ll])
+        pk = prev[f, r, k]
+        p = 0.0 if math.isnan(pk) else pk - obar[k]
+        v = (((obar[k] + a) + sig * params[base + d, k]) + params[base + d + 1, k]) + mem * p
+        if not math.isfinite(v):
+            return False
+        out[k] = v
     return True
 
 

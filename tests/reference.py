@@ -69,14 +69,56 @@ def _norm(v: list[float]) -> float:
     return math.sqrt(acc)
 
 
-def faulty_message(strategy: dict, U: np.ndarray, t: int, f: int, r: int, y: np.ndarray):
+def _linear(strategy: dict, t: int, f: int, r: int, o: list, prev):
+    """The ``linear`` family of the ``ppadrc.faults`` docstring, on the observed states o."""
+    nb, d = len(o), len(o[0])
+    W = strategy["deviation"]
+    K = len(W)
+    q = (f * nb + r + int(strategy.get("round_shift", 0)) * t) % K
+    c, b = strategy["direction"][q], strategy["offset"][q]
+    mem = float(strategy.get("memory", [0.0] * K)[q])
+    obar = _mean(o)
+    spread = 0.0
+    for row in o:
+        spread = max(spread, _norm([row[k] - obar[k] for k in range(d)]))
+    sig = max(spread, float(strategy.get("min_spread", 1e-12)))
+    e = [o[r][k] - obar[k] for k in range(d)]
+    out = []
+    for k in range(d):
+        a = 0.0
+        for ll in range(d):
+            a += float(W[q][k][ll]) * e[ll]
+        p = 0.0 if prev is None else float(prev[k]) - obar[k]
+        v = (((obar[k] + a) + sig * float(c[k])) + float(b[k])) + mem * p
+        if not math.isfinite(v):
+            return None
+        out.append(v)
+    return out
+
+
+def faulty_message(
+    strategy: dict,
+    U: np.ndarray,
+    t: int,
+    f: int,
+    r: int,
+    y: np.ndarray,
+    x: np.ndarray | None = None,
+    prev: list[float] | None = None,
+):
     """Faulty agent f's message to normal agent r at round t (list of d floats), or None when
-    it sends nothing; from the rules in the ``ppadrc.faults`` docstring."""
+    it sends nothing; from the rules in the ``ppadrc.faults`` docstring. x: the true states
+    (read only by ``linear`` with observes "true_states"; default y); prev: its own message to
+    r of round t - 1 (None if it sent none)."""
     kind = strategy["kind"]
     yl = [[float(c) for c in row] for row in y]
     d = len(yl[0])
     if kind == "silent":
         return None
+    if kind == "linear":
+        true = strategy.get("observes", "transmitted") == "true_states"
+        o = [[float(c) for c in row] for row in x] if true and x is not None else yl
+        return _linear(strategy, t, f, r, o, prev)
     if kind == "fixed":
         return [float(c) for c in strategy["point"]]
     if kind == "uniform_box":
@@ -396,6 +438,7 @@ def check_run(sc, seed: int, run: int, *, consistency: bool = True) -> Reference
     x = [[float(c) for c in row] for row in sc.initial_states]
     rep = ReferenceReport()
     tol = dynamics.ROUNDING_TOL_REL
+    msgs: dict = {}  # the faulty messages of the previous round (their own past messages)
     for t in range(T):
         if not np.array_equal(tr.X[t], np.array(x)):
             _fail(t, -1, "x(t)", tr.X[t].tolist(), x)
@@ -409,11 +452,14 @@ def check_run(sc, seed: int, run: int, *, consistency: bool = True) -> Reference
             _fail(t, -1, "η(t)", tr.N[t].tolist(), eta)
         if not np.array_equal(tr.Y[t], y):
             _fail(t, -1, "y(t)", tr.Y[t].tolist(), y.tolist())
+        prev_msgs = msgs
         msgs = {}
         for f in range(nf):
             for r in range(nb):
                 if inp.adj[t, r, nb + f]:
-                    msgs[(f, r)] = faulty_message(strat, inp.fault_u, t, f, r, y)
+                    msgs[(f, r)] = faulty_message(
+                        strat, inp.fault_u, t, f, r, y, np.array(x), prev_msgs.get((f, r))
+                    )
                 want = msgs.get((f, r))
                 want = [math.nan] * d if want is None else want
                 if not np.array_equal(tr.F[t, f, r], np.array(want), equal_nan=True):

@@ -2,8 +2,19 @@
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
-from ppadrc.faults import draw_fault_randomness, messages_for_round
+from ppadrc.adversary.strategies import linear_strategies
+from ppadrc.errors import ParameterError
+from ppadrc.faults import (
+    draw_fault_randomness,
+    linear_from_theta,
+    linear_theta_size,
+    linear_to_theta,
+    messages_for_round,
+    validate_strategy,
+)
 
 Y = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]])
 
@@ -73,3 +84,124 @@ def test_mean_is_summed_in_index_order():
     ybar = (((1e16 + 1.0) + -1e16) + 1.0) / 4
     assert ybar == 0.25
     assert np.array_equal(m[0, :, 0], ybar + 1.0 * (y[:, 0] - ybar))
+
+
+# ----------------------------------------------------------------------------------------------
+# the parametrized family ``linear``
+# ----------------------------------------------------------------------------------------------
+
+LIN = {
+    "kind": "linear",
+    "deviation": [[[2.0, 0.0], [0.0, -1.0]]],
+    "direction": [[1.0, 0.0]],
+    "offset": [[0.0, 0.5]],
+}
+
+
+def test_linear_formula_on_a_hand_computed_case():
+    """ȳ = (0.5, 0.5), spread = √0.5; recipient r: msg = ȳ + W(y_r − ȳ) + spread·c + b."""
+    m = messages_for_round(LIN, np.zeros((1,) * 4), 0, Y, 1)[0]
+    sp = np.sqrt(0.5)
+    want = [[-0.5 + sp, 1.5], [1.5 + sp, 1.5], [-0.5 + sp, 0.5], [1.5 + sp, 0.5]]
+    assert np.allclose(m, want)
+    # zero parameters: the mean of the transmissions, for every recipient
+    zero = {**LIN, "deviation": [[[0.0, 0.0], [0.0, 0.0]]], "direction": [[0.0, 0.0]],
+            "offset": [[0.0, 0.0]]}  # fmt: skip
+    assert np.array_equal(messages_for_round(zero, np.zeros((1,) * 4), 0, Y, 1)[0],
+                          np.tile([0.5, 0.5], (4, 1)))  # fmt: skip
+
+
+def test_linear_rows_are_per_recipient_per_agent_and_rotate_with_the_round():
+    """q = (f·n̄ + r + s·t) mod K: with K = 3 offsets only, recipient r of agent f at round t
+    gets ȳ + b[(4f + r + s t) mod 3] (n̄ = 4)."""
+    b = [[1.0, 0.0], [0.0, 1.0], [-1.0, -1.0]]
+    strat = {"kind": "linear", "deviation": [[[0.0] * 2] * 2] * 3, "direction": [[0.0] * 2] * 3,
+             "offset": b, "round_shift": 2}  # fmt: skip
+    for t in (0, 1, 5):
+        m = messages_for_round(strat, np.zeros((1,) * 4), t, Y, 2)
+        for f in range(2):
+            for r in range(4):
+                assert np.array_equal(m[f, r], np.add([0.5, 0.5], b[(4 * f + r + 2 * t) % 3]))
+
+
+def test_linear_observes_true_states_only_in_the_labelled_threat_model():
+    x = Y + 10.0
+    m_tr = messages_for_round(LIN, np.zeros((1,) * 4), 0, Y, 1, x=x)
+    m_x = messages_for_round({**LIN, "observes": "true_states"}, np.zeros((1,) * 4), 0, Y, 1, x=x)
+    assert np.array_equal(m_tr, messages_for_round(LIN, np.zeros((1,) * 4), 0, Y, 1))
+    assert np.array_equal(m_x, m_tr + 10.0)  # shifts of the observation shift the message
+
+
+def test_linear_memory_reads_its_own_previous_message():
+    strat = {**LIN, "memory": [0.5]}
+    prev = np.full((1, 4, 2), np.nan)
+    prev[0, 2] = [4.5, 0.5]  # it sent agent 2 this point in round t - 1, nobody else anything
+    m0 = messages_for_round(LIN, np.zeros((1,) * 4), 3, Y, 1)
+    m = messages_for_round(strat, np.zeros((1,) * 4), 3, Y, 1, prev=prev)
+    assert np.array_equal(m[0, [0, 1, 3]], m0[0, [0, 1, 3]])  # p = 0 where none was sent
+    assert np.allclose(m[0, 2], m0[0, 2] + 0.5 * np.array([4.0, 0.0]))
+
+
+def test_linear_overflow_is_not_sent():
+    big = {**LIN, "offset": [[1.7e308, 0.0]], "direction": [[1.7e308, 0.0]]}
+    m = messages_for_round(big, np.zeros((1,) * 4), 0, Y, 1)
+    assert np.all(np.isnan(m))
+
+
+@pytest.mark.parametrize(
+    ("change", "field"),
+    [
+        ({"offset": [[0.0, 0.5, 1.0]]}, "faulty.strategy.offset"),
+        ({"offset": [[0.0, 0.5], [1.0, 1.0]]}, "faulty.strategy.offset"),
+        ({"direction": [[0.0]]}, "faulty.strategy.direction"),
+        ({"deviation": [[1.0, 0.0], [0.0, 1.0]]}, "faulty.strategy.deviation"),
+        ({"deviation": [[[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]]}, "faulty.strategy.deviation"),
+        ({"deviation": "x"}, "faulty.strategy.deviation"),
+        ({"offset": [[0.0, float("nan")]]}, "faulty.strategy.offset"),
+        ({"memory": [1.5]}, "faulty.strategy.memory"),
+        ({"memory": [0.5, 0.5]}, "faulty.strategy.memory"),
+        ({"observes": "everything"}, "faulty.strategy.observes"),
+        ({"round_shift": -1}, "faulty.strategy.round_shift"),
+        ({"round_shift": 1.5}, "faulty.strategy.round_shift"),
+        ({"min_spread": -1.0}, "faulty.strategy.min_spread"),
+        ({"weights": [1.0]}, "faulty.strategy.weights"),
+    ],
+)
+def test_linear_bad_input_names_the_field(change, field):
+    with pytest.raises(ParameterError) as exc:
+        validate_strategy({**LIN, **change}, 2)
+    assert exc.value.parameter == field
+
+
+def test_linear_missing_field_is_named():
+    strat = {k: v for k, v in LIN.items() if k != "offset"}
+    with pytest.raises(ParameterError) as exc:
+        validate_strategy(strat, 2)
+    assert exc.value.parameter == "faulty.strategy.offset"
+
+
+@given(st.integers(1, 3), st.integers(1, 4), st.data())
+def test_linear_theta_round_trip(d, K, data):
+    n = linear_theta_size(K, d)
+    th = data.draw(st.lists(st.floats(-1.0, 1.0), min_size=n, max_size=n))
+    strat = linear_from_theta(th, K, d)
+    validate_strategy(strat, d)
+    assert np.array_equal(linear_to_theta(strat), np.asarray(th))
+    with pytest.raises(ParameterError) as exc:
+        linear_from_theta(th + [0.0], K, d)
+    assert exc.value.parameter == "theta"
+
+
+@given(linear_strategies(2), st.data())
+def test_linear_is_deterministic_and_shift_equivariant(strat, data):
+    """Same observation, same messages; translating every observed state by v (and the
+    previous messages with them) translates every message by v, up to rounding."""
+    nb = data.draw(st.integers(1, 5))
+    y = np.asarray(data.draw(st.lists(st.lists(st.floats(-2, 2), min_size=2, max_size=2),
+                                      min_size=nb, max_size=nb)))  # fmt: skip
+    v = np.asarray(data.draw(st.lists(st.floats(-3, 3), min_size=2, max_size=2)))
+    U = np.zeros((1,) * 4)
+    a = messages_for_round(strat, U, 2, y, 2)
+    assert np.array_equal(a, messages_for_round(strat, U, 2, y, 2))
+    b = messages_for_round(strat, U, 2, y + v, 2)
+    assert np.allclose(b, a + v, atol=1e-9)

@@ -235,3 +235,51 @@ def test_scenarios_cover_the_readings_and_graph_kinds(feature):
         "uniform steps": lambda s: s.step_size["kind"] == "uniform",
     }[feature]
     assert cond(_minimal(scenarios(d=2), cond))
+
+
+# ----------------------------------------------------------------------------------------------
+# the parametrized adversary family (``linear``) against the reference
+# ----------------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("observes", ["transmitted", "true_states"])
+@pytest.mark.parametrize("d", [2, 3])
+def test_kernel_matches_reference_for_the_linear_family(d, observes):
+    """Transcripts (X, N, Y, F, x(T)) bit for bit, with the reference's own linear rule fed
+    the true states and its own previous messages (memory)."""
+    from ppadrc.adversary.strategies import linear_strategies
+
+    @settings(max_examples=examples(0.2 if d == 2 else 0.1))
+    @given(
+        scenarios(d=d, max_normal=8, max_faulty=2, max_iterations=10, fault_kinds=("fixed",)),
+        linear_strategies(d, observes=(observes,)),
+        st.integers(0, 2),
+    )
+    def check(sc, strat, run):
+        sc = sc.replace(faulty={"count": sc.n_faulty, "strategy": strat})
+        rep = reference.check_run(sc, 17, run)
+        assert rep.sets == sc.n_normal * sc.iterations
+        tr = dynamics.run(sc, 17, run)
+        if sc.n_faulty:
+            event(f"messages sent: {bool(np.isfinite(tr.F).any())}")
+
+    check()
+
+
+@given(st.sampled_from(["transmitted", "true_states"]), st.data())
+def test_reference_linear_rule_matches_the_library(observes, data):
+    from ppadrc.adversary.strategies import linear_strategies
+
+    strat = data.draw(linear_strategies(2, observes=(observes,)))
+    nb = data.draw(st.integers(1, 5))
+    pts = st.lists(st.lists(st.floats(-5, 5), min_size=2, max_size=2), min_size=nb, max_size=nb)
+    y, x = np.asarray(data.draw(pts)), np.asarray(data.draw(pts))
+    prev = np.full((2, nb, 2), np.nan)
+    prev[:, ::2] = np.asarray(data.draw(pts))[None, ::2] + 1.0  # sent to every other agent
+    got = messages_for_round(strat, np.zeros((1,) * 4), 3, y, 2, x=x, prev=prev)
+    for f in range(2):
+        for r in range(nb):
+            p = None if np.isnan(prev[f, r, 0]) else list(prev[f, r])
+            want = reference.faulty_message(strat, np.zeros((1,) * 4), 3, f, r, y, x, p)
+            want = [np.nan, np.nan] if want is None else want
+            assert np.array_equal(got[f, r], want, equal_nan=True)
