@@ -31,7 +31,8 @@ Parametrized family (for the adversary search, :mod:`ppadrc.adversary`):
 
 6/7 ``linear``         a per-recipient, per-round affine function of what the adversary observes.
                        Fields: ``deviation`` W (K, d, d), ``direction`` c (K, d), ``offset`` b
-                       (K, d), ``memory`` m (K,) with |m_q| <= 1 (default 0), ``round_shift``
+                       (K, d), ``random`` g (K, d) (default 0), ``memory`` m (K,) with
+                       |m_q| <= 1 (default 0), ``round_shift``
                        s (int >= 0, default 0), ``min_spread`` (>= 0, default 1e-12) and
                        ``observes``: ``"transmitted"`` (default, code 6: the paper's threat
                        model, o = y(t), the round's noisy transmissions, rushing) or
@@ -42,13 +43,16 @@ Parametrized family (for the adversary search, :mod:`ppadrc.adversary`):
                        rows with the round). With ō_k = (Σ_j o_jk)/n̄ (ascending j from 0.0),
                        e_k = o_rk - ō_k, σ = max(max_j ‖o_j - ō‖, min_spread) and
                        p_k = prev_k - ō_k for its own message prev to r of round t - 1
-                       (p = 0 when it sent r none), each coordinate k is, in this order,
-                       a = 0.0; a += W[q, k, l]·e_l for l = 0..d-1;
-                       msg_k = (((ō_k + a) + σ·c[q, k]) + b[q, k]) + m[q]·p_k.
+                       (p = 0 when it sent r none) and Z = U[t, f, 0, :] its own standard
+                       normal draws of the round (one d-vector per faulty agent and round,
+                       common to all its recipients: a random push), each coordinate k is,
+                       in this order, a = 0.0; a += W[q, k, l]·e_l for l = 0..d-1;
+                       msg_k = ((((ō_k + a) + σ·c[q, k]) + b[q, k]) + m[q]·p_k)
+                               + (σ·g[q, k])·Z_k   (the last term only if g[q, k] != 0).
                        A message with a non-finite coordinate (overflow) is not sent: that
                        round the agent is silent toward r.
 
-θ of the search is (W, c, b, m) flattened in this order (row-major), see
+θ of the search is (W, c, b, g, m) flattened in this order (row-major), see
 :func:`linear_from_theta`.
 """
 
@@ -94,6 +98,7 @@ STRATEGY_FIELDS = {
         "deviation",
         "direction",
         "offset",
+        "random",
         "memory",
         "round_shift",
         "min_spread",
@@ -175,6 +180,8 @@ def _validate_linear(strat: dict, d: int) -> None:
     K = w.shape[0]
     _array(strat, "direction", (K, d), f"(K={K}, d={d})")
     _array(strat, "offset", (K, d), f"(K={K}, d={d})")
+    if "random" in strat:
+        _array(strat, "random", (K, d), f"(K={K}, d={d})")
     if "memory" in strat:
         m = _array(strat, "memory", (K,), f"(K={K},)")
         if np.any(np.abs(m) > 1.0):
@@ -193,8 +200,8 @@ def linear_rows(strategy: dict) -> int:
 
 
 def linear_theta_size(K: int, d: int) -> int:
-    """len(θ) of a ``linear`` strategy with K rows in dimension d: K·(d² + 2d + 1)."""
-    return K * (d * d + 2 * d + 1)
+    """len(θ) of a ``linear`` strategy with K rows in dimension d: K·(d² + 3d + 1)."""
+    return K * (d * d + 3 * d + 1)
 
 
 def linear_from_theta(
@@ -206,21 +213,22 @@ def linear_from_theta(
     round_shift: int = 0,
     min_spread: float = LINEAR_MIN_SPREAD,
 ) -> dict:
-    """The ``linear`` strategy (plain scenario data) of the parameter vector θ = (W, c, b, m)
-    flattened row-major, W (K, d, d), c (K, d), b (K, d), m (K,); validated."""
+    """The ``linear`` strategy (plain scenario data) of the parameter vector
+    θ = (W, c, b, g, m) flattened row-major, W (K, d, d), c, b, g (K, d), m (K,); validated."""
     th = np.asarray(theta, dtype=np.float64).ravel()
     if th.size != linear_theta_size(K, d):
         raise ParameterError(
-            "theta", f"needs K·(d² + 2d + 1) = {linear_theta_size(K, d)} values; got {th.size}"
+            "theta", f"needs K·(d² + 3d + 1) = {linear_theta_size(K, d)} values; got {th.size}"
         )
-    a, b_, c_ = K * d * d, K * d * d + K * d, K * d * d + 2 * K * d
+    a, b_, c_, g_ = K * d * d, K * d * d + K * d, K * d * d + 2 * K * d, K * d * d + 3 * K * d
     strat = {
         "kind": "linear",
         "observes": observes,
         "deviation": th[:a].reshape(K, d, d).tolist(),
         "direction": th[a:b_].reshape(K, d).tolist(),
         "offset": th[b_:c_].reshape(K, d).tolist(),
-        "memory": th[c_:].tolist(),
+        "random": th[c_:g_].reshape(K, d).tolist(),
+        "memory": th[g_:].tolist(),
         "round_shift": int(round_shift),
         "min_spread": float(min_spread),
     }
@@ -233,7 +241,8 @@ def linear_to_theta(strategy: dict) -> np.ndarray:
     w = np.asarray(strategy["deviation"], dtype=np.float64)
     K = w.shape[0]
     m = np.asarray(strategy.get("memory", np.zeros(K)), dtype=np.float64)
-    parts = [w, strategy["direction"], strategy["offset"], m]
+    g = np.asarray(strategy.get("random", np.zeros((K, w.shape[1]))), dtype=np.float64)
+    parts = [w, strategy["direction"], strategy["offset"], g, m]
     return np.concatenate([np.asarray(p, dtype=np.float64).ravel() for p in parts])
 
 
@@ -253,22 +262,24 @@ def strategy_arrays(strategy: dict, d: int) -> tuple[int, np.ndarray, float]:
     kind = strategy["kind"]
     code = KIND_CODES[kind]
     if kind == "linear":
-        # rows: 0: [round_shift], 1: [min_spread], then per row q a block of d + 3 rows:
-        # W[q] (d rows), c[q], b[q], [m[q]] (first column)
+        # rows: 0: [round_shift], 1: [min_spread], then per row q a block of d + 4 rows:
+        # W[q] (d rows), c[q], b[q], g[q], [m[q]] (first column)
         w = np.asarray(strategy["deviation"], dtype=np.float64)
         K = w.shape[0]
-        params = np.zeros((2 + K * (d + 3), d))
+        params = np.zeros((2 + K * (d + 4), d))
         params[0, 0] = float(strategy.get("round_shift", 0))
         params[1, 0] = float(strategy.get("min_spread", LINEAR_MIN_SPREAD))
         c = np.asarray(strategy["direction"], dtype=np.float64)
         b = np.asarray(strategy["offset"], dtype=np.float64)
         m = np.asarray(strategy.get("memory", np.zeros(K)), dtype=np.float64)
+        g = np.asarray(strategy.get("random", np.zeros((K, d))), dtype=np.float64)
         for q in range(K):
-            o = 2 + q * (d + 3)
+            o = 2 + q * (d + 4)
             params[o : o + d] = w[q]
             params[o + d] = c[q]
             params[o + d + 1] = b[q]
-            params[o + d + 2, 0] = m[q]
+            params[o + d + 2] = g[q]
+            params[o + d + 3, 0] = m[q]
         if strategy.get("observes", "transmitted") == "true_states":
             code = 7
         return code, params, 0.0
@@ -289,9 +300,12 @@ def draw_fault_randomness(
     strategy: dict, rng: np.random.Generator, T: int, n_faulty: int, n_normal: int, d: int
 ) -> np.ndarray:
     """The faulty agents' own random draws for one run: U of shape (T, |F|, n̄, d) for
-    ``uniform_box`` (uniform on [0, 1)), an empty (1, 1, 1, 1) array otherwise."""
+    ``uniform_box`` (uniform on [0, 1)), (T, |F|, 1, d) standard normal for ``linear``, an
+    empty (1, 1, 1, 1) array otherwise. Prefix-stable in T (drawn in C order)."""
     if strategy["kind"] == "uniform_box" and n_faulty > 0:
         return rng.random((T, n_faulty, n_normal, d))
+    if strategy["kind"] == "linear" and n_faulty > 0:
+        return rng.standard_normal((T, n_faulty, 1, d))
     return np.zeros((1, 1, 1, 1))
 
 
@@ -310,7 +324,7 @@ def faulty_message(code, params, factor, U, t, f, r, y, x, adj_t, prev, out):
     if code == 5:
         return False
     if code == 6 or code == 7:
-        return _linear_message(params, t, f, r, y if code == 6 else x, prev, out)
+        return _linear_message(params, U, t, f, r, y if code == 6 else x, prev, out)
     if code == 0:
         out[:] = params[0]
     elif code == 1:
@@ -349,12 +363,12 @@ def faulty_message(code, params, factor, U, t, f, r, y, x, adj_t, prev, out):
 
 
 @njit(cache=True)
-def _linear_message(params, t, f, r, o, prev, out):
+def _linear_message(params, U, t, f, r, o, prev, out):
     """The ``linear`` rule (module docstring) on the observed states o; False if not finite."""
     nb, d = o.shape
-    K = (params.shape[0] - 2) // (d + 3)
+    K = (params.shape[0] - 2) // (d + 4)
     q = (f * nb + r + np.int64(params[0, 0]) * t) % K
-    base = 2 + q * (d + 3)
+    base = 2 + q * (d + 4)
     obar = np.zeros(d)
     for j in range(nb):
         for k in range(d):
@@ -369,7 +383,7 @@ def _linear_message(params, t, f, r, o, prev, out):
             s += dv * dv
         spread = max(spread, math.sqrt(s))
     sig = max(spread, params[1, 0])
-    mem = params[base + d + 2, 0]
+    mem = params[base + d + 3, 0]
     for k in range(d):
         a = 0.0
         for ll in range(d):
@@ -377,6 +391,9 @@ def _linear_message(params, t, f, r, o, prev, out):
         pk = prev[f, r, k]
         p = 0.0 if math.isnan(pk) else pk - obar[k]
         v = (((obar[k] + a) + sig * params[base + d, k]) + params[base + d + 1, k]) + mem * p
+        gk = params[base + d + 2, k]
+        if gk != 0.0:  # U is read only when the random push is on
+            v = v + (sig * gk) * U[t, f, 0, k]
         if not math.isfinite(v):
             return False
         out[k] = v
@@ -397,6 +414,11 @@ def messages_for_round(
     x defaults to y, adj_t to the complete graph, prev to no previous messages."""
     nb, d = y.shape
     code, params, factor = strategy_arrays(strategy, d)
+    if strategy["kind"] == "linear" and np.any(np.asarray(strategy.get("random", 0.0)) != 0):
+        if U.ndim != 4 or U.shape[0] <= t or U.shape[1] < n_faulty or U.shape[3] != d:
+            raise ParameterError(
+                "U", f"the random push needs draws of shape (> t, >= |F|, 1, d); got {U.shape}"
+            )
     out = np.full((n_faulty, nb, d), np.nan)
     buf = np.empty(d)
     x = y if x is None else x

@@ -69,13 +69,14 @@ def _norm(v: list[float]) -> float:
     return math.sqrt(acc)
 
 
-def _linear(strategy: dict, t: int, f: int, r: int, o: list, prev):
+def _linear(strategy: dict, U: np.ndarray, t: int, f: int, r: int, o: list, prev):
     """The ``linear`` family of the ``ppadrc.faults`` docstring, on the observed states o."""
     nb, d = len(o), len(o[0])
     W = strategy["deviation"]
     K = len(W)
     q = (f * nb + r + int(strategy.get("round_shift", 0)) * t) % K
     c, b = strategy["direction"][q], strategy["offset"][q]
+    g = strategy.get("random", [[0.0] * d] * K)[q]
     mem = float(strategy.get("memory", [0.0] * K)[q])
     obar = _mean(o)
     spread = 0.0
@@ -90,6 +91,8 @@ def _linear(strategy: dict, t: int, f: int, r: int, o: list, prev):
             a += float(W[q][k][ll]) * e[ll]
         p = 0.0 if prev is None else float(prev[k]) - obar[k]
         v = (((obar[k] + a) + sig * float(c[k])) + float(b[k])) + mem * p
+        if float(g[k]) != 0.0:
+            v = v + (sig * float(g[k])) * float(U[t, f, 0, k])
         if not math.isfinite(v):
             return None
         out.append(v)
@@ -118,7 +121,7 @@ def faulty_message(
     if kind == "linear":
         true = strategy.get("observes", "transmitted") == "true_states"
         o = [[float(c) for c in row] for row in x] if true and x is not None else yl
-        return _linear(strategy, t, f, r, o, prev)
+        return _linear(strategy, U, t, f, r, o, prev)
     if kind == "fixed":
         return [float(c) for c in strategy["point"]]
     if kind == "uniform_box":

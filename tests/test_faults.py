@@ -159,6 +159,7 @@ def test_linear_overflow_is_not_sent():
         ({"deviation": "x"}, "faulty.strategy.deviation"),
         ({"offset": [[0.0, float("nan")]]}, "faulty.strategy.offset"),
         ({"memory": [1.5]}, "faulty.strategy.memory"),
+        ({"random": [[1.0]]}, "faulty.strategy.random"),
         ({"memory": [0.5, 0.5]}, "faulty.strategy.memory"),
         ({"observes": "everything"}, "faulty.strategy.observes"),
         ({"round_shift": -1}, "faulty.strategy.round_shift"),
@@ -200,8 +201,30 @@ def test_linear_is_deterministic_and_shift_equivariant(strat, data):
     y = np.asarray(data.draw(st.lists(st.lists(st.floats(-2, 2), min_size=2, max_size=2),
                                       min_size=nb, max_size=nb)))  # fmt: skip
     v = np.asarray(data.draw(st.lists(st.floats(-3, 3), min_size=2, max_size=2)))
-    U = np.zeros((1,) * 4)
+    U = draw_fault_randomness(strat, np.random.default_rng(0), 3, 2, nb, 2)
     a = messages_for_round(strat, U, 2, y, 2)
     assert np.array_equal(a, messages_for_round(strat, U, 2, y, 2))
     b = messages_for_round(strat, U, 2, y + v, 2)
     assert np.allclose(b, a + v, atol=1e-9)
+
+
+def test_linear_random_push_is_its_own_draw_common_to_its_recipients():
+    """g ≠ 0: msg = (rule without g) + (σ·g)·Z with Z = U[t, f, 0] standard normal, drawn up
+    front per (round, faulty agent), the same for every recipient of that agent."""
+    strat = {**LIN, "random": [[1.0, -2.0]]}
+    U = draw_fault_randomness(strat, np.random.default_rng(5), 4, 2, 4, 2)
+    assert U.shape == (4, 2, 1, 2)
+    assert np.array_equal(U, np.random.default_rng(5).standard_normal((4, 2, 1, 2)))
+    base = messages_for_round(LIN, U, 3, Y, 2)
+    m = messages_for_round(strat, U, 3, Y, 2)
+    sp = np.sqrt(0.5)
+    for f in range(2):
+        assert np.allclose(m[f] - base[f], sp * np.array([1.0, -2.0]) * U[3, f, 0])
+    assert not np.allclose(m[0], m[1])  # each faulty agent its own push
+    with pytest.raises(ParameterError) as exc:
+        messages_for_round(strat, np.zeros((1,) * 4), 3, Y, 2)
+    assert exc.value.parameter == "U"
+    # g = 0: U is not read, and the messages are those without the field
+    zero = {**LIN, "random": [[0.0, 0.0]]}
+    assert np.array_equal(messages_for_round(zero, np.zeros((1,) * 4), 3, Y, 2),
+                          messages_for_round(LIN, np.zeros((1,) * 4), 3, Y, 2))  # fmt: skip

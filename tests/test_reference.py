@@ -276,10 +276,11 @@ def test_reference_linear_rule_matches_the_library(observes, data):
     y, x = np.asarray(data.draw(pts)), np.asarray(data.draw(pts))
     prev = np.full((2, nb, 2), np.nan)
     prev[:, ::2] = np.asarray(data.draw(pts))[None, ::2] + 1.0  # sent to every other agent
-    got = messages_for_round(strat, np.zeros((1,) * 4), 3, y, 2, x=x, prev=prev)
+    U = np.random.default_rng(1).standard_normal((4, 2, 1, 2))
+    got = messages_for_round(strat, U, 3, y, 2, x=x, prev=prev)
     for f in range(2):
         for r in range(nb):
             p = None if np.isnan(prev[f, r, 0]) else list(prev[f, r])
-            want = reference.faulty_message(strat, np.zeros((1,) * 4), 3, f, r, y, x, p)
+            want = reference.faulty_message(strat, U, 3, f, r, y, x, p)
             want = [np.nan, np.nan] if want is None else want
             assert np.array_equal(got[f, r], want, equal_nan=True)

@@ -25,9 +25,9 @@ def linear_strategies(
     draw, d: int = 2, max_rows: int = 4, observes: tuple[str, ...] | None = None
 ) -> dict:
     """A ``linear`` strategy (see :mod:`ppadrc.faults`) for dimension d with 1..max_rows rows:
-    W entries in [-3, 3], c in [-3, 3], b in [-2, 2], memory in [-1, 1] (or omitted), each 0
-    or of magnitude >= 1e-3; round_shift in 0..3; min_spread 1e-12 (omitted), 0 or in
-    [1e-6, 1]."""
+    W entries in [-3, 3], c in [-3, 3], b in [-2, 2], random g in [-3, 3] (or omitted), memory
+    in [-1, 1] (or omitted), each 0 or of magnitude >= 1e-3; round_shift in 0..3; min_spread
+    1e-12 (omitted), 0 or in [1e-6, 1]."""
     K = draw(st.integers(1, max_rows))
     strat = {
         "kind": "linear",
@@ -37,6 +37,8 @@ def linear_strategies(
         "direction": draw(st.lists(_vec(d, 3.0), min_size=K, max_size=K)),
         "offset": draw(st.lists(_vec(d, 2.0), min_size=K, max_size=K)),
     }  # fmt: skip
+    if draw(st.booleans()):
+        strat["random"] = draw(st.lists(_vec(d, 3.0), min_size=K, max_size=K))
     if draw(st.booleans()):
         strat["memory"] = draw(st.lists(_coef(1.0), min_size=K, max_size=K))
     shift = draw(st.integers(0, 3))
