@@ -9,19 +9,39 @@ For every round t = 0..T-1 and every normal agent i:
 * update: x_i(t+1) = γ_i(t) s_i(t) + (1 - γ_i(t)) x_i(t).
 
 Randomness: the run's streams come from ``SeedSequence(seed, spawn_key=(run,))`` spawned into
-four children — graph, noise, faults, step sizes — and are drawn up front; the numba kernel is then
-a deterministic function of arrays. Results depend only on (scenario, seed, run index): the same
-bits whatever the batch size, worker count or order (tested).
+five children — graph, noise, faults, step sizes, centerpoint (the draws of a randomized
+centerpoint algorithm) — and the first four are drawn up front. Results depend only on
+(scenario, seed, run index): the same bits whatever the batch size, worker count or order
+(tested).
 
-Every centerpoint comes with its exact Tukey depth; a set where no representable point of the
-guaranteed depth exists stops the run with :class:`~ppadrc.errors.DegenerateInputError` naming
-(run, t, i) — never a silent wrong answer.
+Engines (:func:`engine`). (d = 2, ``exact2d``) and (d = 3, ``exact``) run in numba kernels
+(``run_kernel_2d`` / ``run_kernel_3d``). Every other registered algorithm valid for d
+(``centerpoint``; d = 1..10) runs on the *generic path*: the same inputs, set order, fault rule
+and update arithmetic, with the registry's ``compute`` per received set in Python (slower; see
+``benchmarks/dynamics_paths.py``).
+
+Depth. Every centerpoint comes with its depth: exact Tukey depth in the kernels and on the
+generic path in d <= 4; in d >= 5 (``tverberg`` only) the depth its Tverberg partition proves
+(a lower bound). The kernels accept a point whose depth region holds no double only within
+``ROUNDING_TOL_REL`` of it (counted); the generic path has no tolerance. A set where no
+acceptable point exists stops the run with :class:`~ppadrc.errors.DegenerateInputError` naming
+(run, t, i) — never a silent wrong answer. A randomized algorithm (``radon``) may miss its
+guarantee (probability <= its δ per set): every such set is counted, and every (t, i) where
+the depth fell below n_f(t) + 1 (where safety is no longer implied) is recorded
+(``Transcript.low_depth``, ``run_batch(details=True)``, ``ppadrc simulate``'s summary).
+
+``centerpoint_depth = "n/6"`` (scenario option; d = 3 with ``exact``, the paper's Section
+VI-B): the fault condition uses g(m, 3) = ceil(m/6), and the kernel still computes the exact
+Tukey-median centerpoint (depth >= ceil(m/4) when a double of that depth exists, which
+satisfies n/6), but when none exists it accepts the point it found if its exact depth is
+>= ceil(m/6) (``n_relaxed`` counts those), before falling back to the rounding-level rule.
+Har-Peled and Jones' O(n log n) depth-n/6 algorithm itself is not implemented.
 """
 
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from fractions import Fraction
 
 import numpy as np
@@ -34,7 +54,9 @@ from .geometry.kernels import centerpoint_2d, centerpoint_3d
 from .network.from_scenario import build_graphs, check_hypotheses, graph_is_random
 from .scenario import Scenario
 
-STREAMS = ("graph", "noise", "faults", "steps")
+#: the run's independent streams; ``centerpoint`` (the randomized algorithms' draws, generic
+#: path) was added last: SeedSequence.spawn is index-stable, so the others are unchanged
+STREAMS = ("graph", "noise", "faults", "steps", "centerpoint")
 
 #: Version of the results: bump whenever a change makes any run (scenario, seed, run index)
 #: produce different bits (kernel, random draws, fault rules, centerpoint kernels). Checkpoints
@@ -98,6 +120,12 @@ def run_streams(seed: int, run: int) -> dict[str, np.random.Generator]:
     return {name: np.random.default_rng(c) for name, c in zip(STREAMS, ss.spawn(len(STREAMS)))}
 
 
+def _centerpoint_seq(seed: int, run: int) -> np.random.SeedSequence:
+    """The SeedSequence of the run's ``centerpoint`` stream (a fresh generator per use)."""
+    ss = np.random.SeedSequence(check_seed(seed), spawn_key=(int(run),))
+    return ss.spawn(len(STREAMS))[STREAMS.index("centerpoint")]
+
+
 # ------------------------------------------------------------------------------------------------
 # graphs
 # ------------------------------------------------------------------------------------------------
@@ -116,6 +144,9 @@ class RunInputs:
     z: np.ndarray  # (T, n̄, |noisy dims|) standard normal
     fault_u: np.ndarray  # (T, |F|, n̄, d) uniform or (1,1,1,1)
     gamma: np.ndarray  # (T, n̄)
+    #: the run's ``centerpoint`` stream (randomized algorithms on the generic path); a
+    #: generator is made from it afresh by every use, so rerunning the inputs repeats the run
+    centerpoint_seq: np.random.SeedSequence | None = None
 
 
 def build_run_inputs(sc: Scenario, seed: int, run: int, shared_adj: np.ndarray | None = None):
@@ -134,12 +165,20 @@ def build_run_inputs(sc: Scenario, seed: int, run: int, shared_adj: np.ndarray |
         gamma = np.full((T, nb), float(ss["value"]))
     else:
         gamma = st["steps"].uniform(ss["gamma_l"], ss["gamma_m"], size=(T, nb))
-    return RunInputs(adj=adj, z=z, fault_u=fu, gamma=gamma)
+    return RunInputs(
+        adj=adj, z=z, fault_u=fu, gamma=gamma, centerpoint_seq=_centerpoint_seq(seed, run)
+    )
 
 
 # ------------------------------------------------------------------------------------------------
-# the kernel
+# the kernels
 # ------------------------------------------------------------------------------------------------
+#
+# One kernel per dimension (``run_kernel_2d`` runs exact2d's ``centerpoint_2d``,
+# ``run_kernel_3d`` the exact ``centerpoint_3d``), sharing the round helpers below: numba
+# compiles every callee of a function, so a single kernel branching on d would compile the 3-D
+# centerpoint machinery for a 2-D run (most of a cold start). Same operations in the same
+# order as the single kernel of KERNEL_VERSION 2: the results are bit-identical.
 
 
 @njit(cache=True)
@@ -169,40 +208,93 @@ def _settled(x, t0, T, z, noisy_dims, sd, gamma):
 
 
 @njit(cache=True)
-def run_kernel(
-    x0,
-    adj,
-    z,
-    noisy_dims,
-    sd,
-    gamma,
-    fcode,
-    fparams,
-    ffactor,
-    fault_u,
-    include_self,
-    rec_every,
-    recX,
-    recN,
-    recY,
-    recS,
-    recF,
-    recD,
-    recV,
-    fail_set,
-    early_exit,
-):
-    """Algorithm 1 for one run.
+def _transmit(x, t, z, noisy_dims, sd, eta, y):
+    """y(t) = x(t) + η(t) with η_i(t) = σ(t)·z on the noisy dimensions, 0 elsewhere."""
+    nb, d = x.shape
+    sig = sd[t]
+    for i in range(nb):
+        for k in range(d):
+            eta[i, k] = 0.0
+        for kk in range(noisy_dims.shape[0]):
+            eta[i, noisy_dims[kk]] = sig * z[t, i, kk]
+        for k in range(d):
+            y[i, k] = x[i, k] + eta[i, k]
 
-    Returns (final states (n̄, d), status, t_fail, i_fail, n_approx, max_violation).
-    status 0 = ok; 1 = no acceptable centerpoint at (t_fail, i_fail) (``fail_set`` holds the
-    set). n_approx counts the centerpoints whose depth region held no floating-point point of
-    the guaranteed depth; they lie within max_violation * scale (<= ROUNDING_TOL_REL * scale)
-    of it. Recording arrays (first axis = recorded rounds t = 0, rec_every, ...) are filled
-    when rec_every > 0: recX x(t), recN η(t), recY y(t), recS s_i(t), recF faulty messages (NaN
-    if none), recD depths, recV (NaN where the depth is >= ceil(m/3), else the rounding-level
-    violation estimate).
-    """
+
+@njit(cache=True)
+def _faulty_round(nf, fcode, fparams, ffactor, fault_u, t, adj_t, y, x, prev, has, msg, mbuf):
+    """Round t's faulty messages: ``faults.faulty_message`` for every linked (f, r)."""
+    nb = y.shape[0]
+    for f in range(nf):
+        for r in range(nb):
+            has[f, r] = False
+            if adj_t[r, nb + f]:
+                if faulty_message(
+                    fcode, fparams, ffactor, fault_u, t, f, r, y, x, adj_t, prev, mbuf
+                ):
+                    has[f, r] = True
+                    msg[f, r] = mbuf
+
+
+@njit(cache=True)
+def _assemble(nf, adj_t, i, y, has, msg, include_self, buf):
+    """Agent i's received set into buf[:m]: y_j(t) for j ∈ N̄_i^in(t) ascending (and i itself
+    if include_self), then its faulty in-neighbours' messages ascending. Returns m."""
+    nb = y.shape[0]
+    m = 0
+    for j in range(nb):
+        if adj_t[i, j] or (include_self and j == i):
+            buf[m] = y[j]
+            m += 1
+    for f in range(nf):
+        if has[f, i]:
+            buf[m] = msg[f, i]
+            m += 1
+    return m
+
+
+@njit(cache=True)
+def _end_round(nf, rec, ri, x, eta, y, has, msg, recX, recN, recY, recF, prev):
+    """Record round t (when ``rec``); this round's messages become the adversary's ``prev``."""
+    nb = x.shape[0]
+    if rec:
+        recX[ri] = x
+        recN[ri] = eta
+        recY[ri] = y
+        for f in range(nf):
+            for r in range(nb):
+                if has[f, r]:
+                    recF[ri, f, r] = msg[f, r]
+                else:
+                    recF[ri, f, r] = np.nan
+    for f in range(nf):
+        for r in range(nb):
+            if has[f, r]:
+                prev[f, r] = msg[f, r]
+            else:
+                prev[f, r] = np.nan
+
+
+@njit(cache=True)
+def _accept(dep, kk, kacc, viol, scale):
+    """Acceptance of a centerpoint of exact depth ``dep`` (guaranteed depth kk, accepted depth
+    kacc <= kk): 0 = depth >= kk; 1 = kacc <= depth < kk (the relaxed ``centerpoint_depth``
+    option); 2 = rounding level (viol <= ROUNDING_TOL_REL·scale); 3 = no acceptable point."""
+    if dep >= kk:
+        return 0
+    if dep >= kacc:
+        return 1
+    if viol <= scale * ROUNDING_TOL_REL:
+        return 2
+    return 3
+
+
+@njit(cache=True)
+def run_kernel_2d(
+    x0, adj, z, noisy_dims, sd, gamma, fcode, fparams, ffactor, fault_u, include_self,
+    rec_every, recX, recN, recY, recS, recF, recD, recV, fail_set, early_exit, kacc_div,
+):  # fmt: skip
+    """Algorithm 1 for one run in d = 2 with exact2d (``centerpoint_2d``); see ``run_kernel``."""
     T, n, _ = adj.shape
     nb, d = x0.shape
     nf = n - nb
@@ -225,90 +317,142 @@ def run_kernel(
     px = np.empty(cap)
     py = np.empty(cap)
     s = np.empty(d)
-    ndn = noisy_dims.shape[0]
     n_approx = 0
+    n_relaxed = 0
     max_viol = 0.0
     next_exit_check = 0
     for t in range(T):
         if early_exit and rec_every == 0 and t >= next_exit_check:
             if _settled(x, t, T, z, noisy_dims, sd, gamma):
-                return x, 0, -1, -1, n_approx, max_viol
+                return x, 0, -1, -1, n_approx, max_viol, n_relaxed
             next_exit_check = t + 16
-        sig = sd[t]
-        for i in range(nb):
-            for k in range(d):
-                eta[i, k] = 0.0
-            for kk in range(ndn):
-                eta[i, noisy_dims[kk]] = sig * z[t, i, kk]
-            for k in range(d):
-                y[i, k] = x[i, k] + eta[i, k]
-        for f in range(nf):
-            for r in range(nb):
-                has[f, r] = False
-                if adj[t, r, nb + f]:
-                    if faulty_message(
-                        fcode, fparams, ffactor, fault_u, t, f, r, y, x, adj[t], prev, mbuf
-                    ):
-                        has[f, r] = True
-                        msg[f, r] = mbuf
+        _transmit(x, t, z, noisy_dims, sd, eta, y)
+        _faulty_round(nf, fcode, fparams, ffactor, fault_u, t, adj[t], y, x, prev, has, msg, mbuf)
         rec = rec_every > 0 and t % rec_every == 0
         ri = t // rec_every if rec_every > 0 else 0
         for i in range(nb):
-            m = 0
-            for j in range(nb):
-                if adj[t, i, j] or (include_self and j == i):
-                    buf[m] = y[j]
-                    m += 1
-            for f in range(nf):
-                if has[f, i]:
-                    buf[m] = msg[f, i]
-                    m += 1
+            m = _assemble(nf, adj[t], i, y, has, msg, include_self, buf)
+            acc = 0
             if m == 0:
                 # nobody heard (possible only outside the hypotheses): keep the state
                 for k in range(d):
                     s[k] = x[i, k]
                 dep, kk, viol = 0, 0, 0.0
             else:
-                if d == 2:
-                    dep, viol, scale, kk = centerpoint_2d(
-                        buf, m, ws, idx, ang, half, nl, nr, px, py, s
-                    )
-                else:
-                    dep, kk, viol = centerpoint_3d(buf, m, s)
-                    scale = np.abs(buf[:m]).max()
-                if dep < kk:
-                    # rounding-level centerpoint (see ROUNDING_TOL_REL) or a genuine failure
-                    if not viol <= scale * ROUNDING_TOL_REL:
-                        fail_set[:m] = buf[:m]
-                        fail_set[m:] = np.nan
-                        return x, 1, t, i, n_approx, max_viol
+                dep, viol, scale, kk = centerpoint_2d(buf, m, ws, idx, ang, half, nl, nr, px, py, s)
+                kacc = kk if kacc_div == 0 else (m + kacc_div - 1) // kacc_div
+                acc = _accept(dep, kk, kacc, viol, scale)
+                if acc == 3:
+                    fail_set[:m] = buf[:m]
+                    fail_set[m:] = np.nan
+                    return x, 1, t, i, n_approx, max_viol, n_relaxed
+                if acc == 2:
                     n_approx += 1
                     max_viol = max(max_viol, viol / scale)
+                elif acc == 1:
+                    n_relaxed += 1
             g = gamma[t, i]
             for k in range(d):
                 xn[i, k] = g * s[k] + (1.0 - g) * x[i, k]
             if rec:
                 recS[ri, i] = s
                 recD[ri, i] = dep
-                recV[ri, i] = viol if dep < kk else np.nan
-        if rec:
-            recX[ri] = x
-            recN[ri] = eta
-            recY[ri] = y
-            for f in range(nf):
-                for r in range(nb):
-                    if has[f, r]:
-                        recF[ri, f, r] = msg[f, r]
-                    else:
-                        recF[ri, f, r] = np.nan
-        for f in range(nf):
-            for r in range(nb):
-                if has[f, r]:
-                    prev[f, r] = msg[f, r]
-                else:
-                    prev[f, r] = np.nan
+                recV[ri, i] = viol if acc == 2 else np.nan
+        _end_round(nf, rec, ri, x, eta, y, has, msg, recX, recN, recY, recF, prev)
         x, xn = xn, x
-    return x, 0, -1, -1, n_approx, max_viol
+    return x, 0, -1, -1, n_approx, max_viol, n_relaxed
+
+
+@njit(cache=True)
+def run_kernel_3d(
+    x0, adj, z, noisy_dims, sd, gamma, fcode, fparams, ffactor, fault_u, include_self,
+    rec_every, recX, recN, recY, recS, recF, recD, recV, fail_set, early_exit, kacc_div,
+):  # fmt: skip
+    """Algorithm 1 for one run in d = 3 with exact (``centerpoint_3d``); see ``run_kernel``."""
+    T, n, _ = adj.shape
+    nb, d = x0.shape
+    nf = n - nb
+    x = x0.copy()
+    xn = np.empty_like(x)
+    y = np.empty_like(x)
+    eta = np.zeros_like(x)
+    msg = np.empty((max(nf, 1), nb, d))
+    prev = np.full((max(nf, 1), nb, d), np.nan)
+    has = np.zeros((max(nf, 1), nb), dtype=np.bool_)
+    mbuf = np.empty(d)
+    cap = n + 1
+    buf = np.empty((cap, d))
+    s = np.empty(d)
+    n_approx = 0
+    n_relaxed = 0
+    max_viol = 0.0
+    next_exit_check = 0
+    for t in range(T):
+        if early_exit and rec_every == 0 and t >= next_exit_check:
+            if _settled(x, t, T, z, noisy_dims, sd, gamma):
+                return x, 0, -1, -1, n_approx, max_viol, n_relaxed
+            next_exit_check = t + 16
+        _transmit(x, t, z, noisy_dims, sd, eta, y)
+        _faulty_round(nf, fcode, fparams, ffactor, fault_u, t, adj[t], y, x, prev, has, msg, mbuf)
+        rec = rec_every > 0 and t % rec_every == 0
+        ri = t // rec_every if rec_every > 0 else 0
+        for i in range(nb):
+            m = _assemble(nf, adj[t], i, y, has, msg, include_self, buf)
+            acc = 0
+            if m == 0:
+                for k in range(d):
+                    s[k] = x[i, k]
+                dep, kk, viol = 0, 0, 0.0
+            else:
+                dep, kk, viol = centerpoint_3d(buf, m, s)
+                scale = np.abs(buf[:m]).max()
+                kacc = kk if kacc_div == 0 else (m + kacc_div - 1) // kacc_div
+                acc = _accept(dep, kk, kacc, viol, scale)
+                if acc == 3:
+                    fail_set[:m] = buf[:m]
+                    fail_set[m:] = np.nan
+                    return x, 1, t, i, n_approx, max_viol, n_relaxed
+                if acc == 2:
+                    n_approx += 1
+                    max_viol = max(max_viol, viol / scale)
+                elif acc == 1:
+                    n_relaxed += 1
+            g = gamma[t, i]
+            for k in range(d):
+                xn[i, k] = g * s[k] + (1.0 - g) * x[i, k]
+            if rec:
+                recS[ri, i] = s
+                recD[ri, i] = dep
+                recV[ri, i] = viol if acc == 2 else np.nan
+        _end_round(nf, rec, ri, x, eta, y, has, msg, recX, recN, recY, recF, prev)
+        x, xn = xn, x
+    return x, 0, -1, -1, n_approx, max_viol, n_relaxed
+
+
+def run_kernel(*args):
+    """Algorithm 1 for one run with the numba kernel of the dimension (d = 2: exact2d,
+    d = 3: exact), arguments as ``run_kernel_2d``:
+
+    (x0, adj, z, noisy_dims, sd, gamma, fcode, fparams, ffactor, fault_u, include_self,
+    rec_every, recX, recN, recY, recS, recF, recD, recV, fail_set, early_exit, kacc_div).
+
+    Returns (final states (n̄, d), status, t_fail, i_fail, n_approx, max_violation, n_relaxed).
+    status 0 = ok; 1 = no acceptable centerpoint at (t_fail, i_fail) (``fail_set`` holds the
+    set). n_approx counts the centerpoints whose depth region held no floating-point point of
+    the guaranteed depth k = ceil(m/(d+1)); they lie within max_violation * scale (<=
+    ROUNDING_TOL_REL * scale) of it. kacc_div = 0 accepts exactly depth >= k (or rounding
+    level); kacc_div = q > 0 also accepts a point of exact depth >= ceil(m/q) (the
+    ``centerpoint_depth`` option; n_relaxed counts those with depth < k). Recording arrays
+    (first axis = recorded rounds t = 0, rec_every, ...) are filled when rec_every > 0: recX
+    x(t), recN η(t), recY y(t), recS s_i(t), recF faulty messages (NaN if none), recD depths,
+    recV (NaN unless the point is a rounding-level one, then its violation bound).
+    """
+    d = args[0].shape[1]
+    if d == 2:
+        return run_kernel_2d(*args)
+    if d == 3:
+        return run_kernel_3d(*args)
+    raise ParameterError("dimension", f"the numba kernels run d = 2, 3; got d = {d}")
 
 
 # ------------------------------------------------------------------------------------------------
@@ -321,10 +465,17 @@ class Transcript:
     """One run's record. Recorded rounds are ``rounds`` (every ``record_every``-th t < T).
 
     X: x̄(t) (K, n̄, d); N: η(t); Y: y(t); S: s_i(t); F: faulty messages (K, |F|, n̄, d), NaN where
-    none was sent; depth: exact depth of each s_i(t) (K, n̄); violation: NaN where that depth
-    reaches ceil(m/3), else the rounding-level distance to the depth region (K, n̄); final: x̄(T)
-    (n̄, d); adj: G(t) (T, n, n); n_approx / max_violation: rounding-level centerpoints (see
-    ``run_kernel``).
+    none was sent (the adversary's messages exactly as received); depth: exact depth of each
+    s_i(t) (K, n̄) (generic path in d >= 5: the depth proven by the algorithm's certificate, a
+    lower bound; see ``depth_kind``); violation: NaN unless s_i(t) is a rounding-level
+    centerpoint (then the bound on its distance to the depth region; inf where a randomized
+    algorithm missed its guarantee); final: x̄(T) (n̄, d); adj: G(t) (T, n, n); n_approx /
+    max_violation: rounding-level centerpoints (see ``run_kernel``); n_relaxed: centerpoints
+    accepted under ``centerpoint_depth`` below ceil(m/(d+1)); low_depth: every (t, i) of the
+    whole run (not only recorded rounds) where the depth fell below n_f(t) + 1, as int rows
+    (t, i, depth, n_f, m) (only a randomized algorithm can produce one); n_below_guarantee:
+    centerpoints below the algorithm's g(m, d) (randomized algorithms only); engine:
+    ``"kernel"`` or ``"generic"``.
     """
 
     rounds: np.ndarray
@@ -339,16 +490,24 @@ class Transcript:
     adj: np.ndarray | None = None
     n_approx: int = 0
     max_violation: float = 0.0
+    n_relaxed: int = 0
+    low_depth: np.ndarray = field(default_factory=lambda: np.zeros((0, 5), np.int64))
+    n_below_guarantee: int = 0
+    engine: str = "kernel"
+    depth_kind: str = "exact"
 
 
-def centerpoint_of_received_set(points: np.ndarray) -> tuple[np.ndarray, int, int, float, float]:
+def centerpoint_of_received_set(
+    points: np.ndarray, centerpoint_depth: str | None = None
+) -> tuple[np.ndarray, int, int, float, float]:
     """s_i(t) exactly as the kernel computes it for one received set (m, d), d = 2, 3, in the
     order given: (s, exact depth, guaranteed depth k = ceil(m/(d+1)), violation, scale).
 
     violation is 0 when depth >= k, else the kernel's bound on the distance of s to the depth
-    region D_k (accepted iff <= ROUNDING_TOL_REL * scale; scale = max |coordinate|). For
-    replaying or checking a transcript (tests/reference.py uses it to tie the recorded s_i(t)
-    to the received set it re-assembles)."""
+    region D_k (accepted iff <= ROUNDING_TOL_REL * scale; scale = max |coordinate|; with
+    ``centerpoint_depth="n/6"`` also accepted when depth >= ceil(m/6)). For replaying or
+    checking a transcript (tests/reference.py uses it to tie the recorded s_i(t) to the
+    received set it re-assembles)."""
     pts = np.ascontiguousarray(points, dtype=np.float64)
     if pts.ndim != 2 or pts.shape[1] not in (2, 3) or pts.shape[0] < 1:
         raise ParameterError("points", f"must have shape (m >= 1, d in (2, 3)); got {pts.shape}")
@@ -381,30 +540,78 @@ def _kernel_args(sc: Scenario):
     return fcode, fparams, ffac
 
 
-#: the centerpoint algorithm the kernel runs in each dimension
+#: the centerpoint algorithm each numba kernel runs (d -> algorithm); every other (d,
+#: algorithm) pair runs on the generic path (``engine``)
 KERNEL_ALGORITHM = {2: "exact2d", 3: "exact"}
+
+#: largest dimension the dynamics accept
+MAX_DIMENSION = 10
+
+#: dimensions with an exact Tukey depth (``geometry.depth.halfspace_depth``)
+EXACT_DEPTH_DIMS = (1, 2, 3, 4)
+
+
+def engine(sc: Scenario) -> str:
+    """``"kernel"`` for (d = 2, exact2d) and (d = 3, exact) — the numba kernels — else
+    ``"generic"`` (the registry's algorithm per received set, in Python)."""
+    return "kernel" if KERNEL_ALGORITHM.get(sc.dimension) == sc.centerpoint else "generic"
 
 
 def _check_supported(sc: Scenario) -> None:
-    alg = KERNEL_ALGORITHM.get(sc.dimension)
-    if alg is None:
+    """The (d, centerpoint) pair can run: a registered algorithm supporting d, d <= 10, and a
+    checkable depth (exact in d <= 4; in d >= 5 only an algorithm whose certificate proves its
+    depth, ``tverberg``). ParameterError naming ``centerpoint`` (or ``dimension``)."""
+    d = sc.dimension
+    if d > MAX_DIMENSION:
+        raise ParameterError("dimension", f"the dynamics run d = 1..{MAX_DIMENSION}; got d = {d}")
+    alg = scenario_algorithm(sc)
+    if alg.dims is not None and d not in alg.dims:
         raise ParameterError(
-            "dimension", f"the dynamics kernel supports d = 2, 3; got d = {sc.dimension}"
+            "centerpoint", f"{sc.centerpoint!r} supports d in {alg.dims}; got d = {d}"
         )
-    if sc.centerpoint != alg:
+    if engine(sc) == "generic" and d not in EXACT_DEPTH_DIMS and sc.centerpoint != "tverberg":
         raise ParameterError(
             "centerpoint",
-            f"the dynamics kernel runs {alg!r} for d = {sc.dimension}; got {sc.centerpoint!r} "
-            f'(set "centerpoint": "{alg}" in the scenario)',
+            f"{sc.centerpoint!r} in d = {d}: the exact Tukey depth is implemented for d <= 4, so "
+            "the depth of its points (and a randomized algorithm's misses) could not be checked; "
+            'use "tverberg" (its Tverberg partition proves the depth) in d >= 5',
+        )
+    if sc.centerpoint_depth is not None and engine(sc) != "kernel":
+        raise ParameterError(
+            "centerpoint_depth",
+            f"{sc.centerpoint_depth!r} is implemented for the numba kernels (d = 3 with "
+            f"'exact'); got d = {d} with {sc.centerpoint!r}",
         )
 
 
-def _run_one(sc: Scenario, inputs: RunInputs, record_every: int, run: int):
+def scenario_algorithm(sc: Scenario):
+    """The registry entry of ``sc.centerpoint`` (ParameterError naming ``centerpoint``)."""
+    from .geometry.registry import get_algorithm
+
+    try:
+        return get_algorithm(sc.centerpoint)
+    except ParameterError as exc:
+        raise ParameterError("centerpoint", exc.message) from None
+
+
+@dataclass
+class RunOutcome:
+    """Everything one run returns (``Transcript`` without the recorded rounds' axis names)."""
+
+    final: np.ndarray
+    rec: tuple
+    n_approx: int
+    max_violation: float
+    n_relaxed: int
+    low_depth: np.ndarray
+    n_below_guarantee: int
+
+
+def _rec_arrays(sc: Scenario, record_every: int):
     T, nb, d, nf = sc.iterations, sc.n_normal, sc.dimension, sc.n_faulty
-    fcode, fparams, ffac = _kernel_args(sc)
     if record_every > 0:
         K = (T - 1) // record_every + 1
-        rec = (
+        return (
             np.zeros((K, nb, d)),
             np.zeros((K, nb, d)),
             np.zeros((K, nb, d)),
@@ -413,15 +620,30 @@ def _run_one(sc: Scenario, inputs: RunInputs, record_every: int, run: int):
             np.zeros((K, nb), np.int64),
             np.full((K, nb), np.nan),
         )
-    else:
-        rec = (np.zeros((1, nb, d)),) * 4 + (
-            np.zeros((1, nf, nb, d)),
-            np.zeros((1, nb), np.int64),
-            np.zeros((1, nb)),
-        )
-    fail_set = np.full((sc.n_agents + 1, d), np.nan)
+    return (np.zeros((1, nb, d)),) * 4 + (
+        np.zeros((1, nf, nb, d)),
+        np.zeros((1, nb), np.int64),
+        np.zeros((1, nb)),
+    )
+
+
+def _degenerate(run: int, t: int, i: int, pts: np.ndarray, what: str) -> DegenerateInputError:
+    err = DegenerateInputError(
+        f"run {run}: {what} at t={t}, agent {i}; point set (hex floats): "
+        f"{[[v.hex() for v in p] for p in pts]}"
+    )
+    err.point_set = pts
+    return err
+
+
+def _run_full(sc: Scenario, inputs: RunInputs, record_every: int, run: int) -> RunOutcome:
+    if engine(sc) == "generic":
+        return _run_generic(sc, inputs, record_every, run)
+    fcode, fparams, ffac = _kernel_args(sc)
+    rec = _rec_arrays(sc, record_every)
+    fail_set = np.full((sc.n_agents + 1, sc.dimension), np.nan)
     early_exit = not sc.allow_violations
-    final, status, tf, i_f, n_approx, max_viol = run_kernel(
+    final, status, tf, i_f, n_approx, max_viol, n_relaxed = run_kernel(
         np.ascontiguousarray(sc.initial_states),
         inputs.adj,
         inputs.z,
@@ -437,35 +659,143 @@ def _run_one(sc: Scenario, inputs: RunInputs, record_every: int, run: int):
         *rec,
         fail_set,
         early_exit,
+        accept_divisor(sc),
     )
     if status == 1:
         pts = fail_set[~np.isnan(fail_set[:, 0])]
-        err = DegenerateInputError(
-            f"run {run}: no representable centerpoint of the guaranteed depth at t={tf}, "
-            f"agent {i_f}; point set (hex floats): {[[v.hex() for v in p] for p in pts]}"
+        raise _degenerate(run, tf, i_f, pts, "no representable centerpoint of the guaranteed depth")
+    return RunOutcome(
+        final, rec, int(n_approx), float(max_viol), int(n_relaxed), np.zeros((0, 5), np.int64), 0
+    )
+
+
+def accept_divisor(sc: Scenario) -> int:
+    """q of the ``centerpoint_depth`` option "n/q" (the kernel also accepts depth >=
+    ceil(m/q)); 0 without the option."""
+    return 0 if sc.centerpoint_depth is None else int(sc.centerpoint_depth.split("/")[1])
+
+
+def _run_generic(sc: Scenario, inputs: RunInputs, record_every: int, run: int) -> RunOutcome:
+    """Algorithm 1 with the registry's algorithm per received set (module docstring): the same
+    inputs, noise, fault rule (``faults.faulty_message``), set order and update arithmetic as
+    the kernels. Every returned point's depth is computed exactly (d <= 4) or taken from its
+    proof (``tverberg`` in d >= 5), so there is no rounding tolerance: a deterministic
+    algorithm below its guarantee is an error (never a silent wrong point); a randomized one
+    below its g(m, d) is counted, and below n_f(t) + 1 recorded in ``low_depth``."""
+    from .geometry.depth import halfspace_depth
+
+    alg = scenario_algorithm(sc)
+    T, nb, d, nf = sc.iterations, sc.n_normal, sc.dimension, sc.n_faulty
+    adj, z, gam = inputs.adj, inputs.z, inputs.gamma
+    fcode, fparams, ffac = _kernel_args(sc)
+    sd = noise_sd(sc)
+    nd = np.asarray(sc.noisy_dims, dtype=np.int64)
+    rng = None
+    if alg.randomized:
+        if inputs.centerpoint_seq is None:
+            raise ParameterError(
+                "inputs", "a randomized centerpoint needs the run's centerpoint stream"
+            )
+        rng = np.random.default_rng(inputs.centerpoint_seq)
+    proof_depth = d not in EXACT_DEPTH_DIMS
+    rec = _rec_arrays(sc, record_every)
+    recX, recN, recY, recS, recF, recD, recV = rec
+    x = np.ascontiguousarray(sc.initial_states).copy()
+    prev = np.full((max(nf, 1), nb, d), np.nan)
+    has = np.zeros((max(nf, 1), nb), dtype=np.bool_)
+    msg = np.empty((max(nf, 1), nb, d))
+    mbuf = np.empty(d)
+    eta = np.zeros_like(x)
+    y = np.empty_like(x)
+    buf = np.empty((sc.n_agents + 1, d))
+    n_f = np.count_nonzero(adj[:, :nb, nb:], axis=-1)
+    low: list[tuple[int, int, int, int, int]] = []
+    n_below = 0
+    s = np.empty((nb, d))
+    dep = np.zeros(nb, dtype=np.int64)
+    viol = np.full(nb, np.nan)
+    for t in range(T):
+        _transmit(x, t, z, nd, sd, eta, y)
+        _faulty_round(
+            nf, fcode, fparams, ffac, inputs.fault_u, t, adj[t], y, x, prev, has, msg, mbuf
         )
-        err.point_set = pts
-        raise err
-    return final, rec, int(n_approx), float(max_viol)
+        viol[:] = np.nan
+        for i in range(nb):
+            m = _assemble(nf, adj[t], i, y, has, msg, sc.include_self, buf)
+            if m == 0:  # nobody heard (only outside the hypotheses): keep the state
+                s[i], dep[i] = x[i], 0
+                continue
+            pts = buf[:m].copy()
+            try:
+                p, cert = alg.compute(pts, rng)
+            except DegenerateInputError as exc:
+                raise _degenerate(run, t, i, pts, f"{sc.centerpoint}: {exc}") from None
+            s[i] = np.asarray(p, dtype=np.float64).reshape(d)
+            if proof_depth:
+                dep[i] = int(cert["proven_depth"])
+            else:
+                dep[i] = int(halfspace_depth(pts, s[i][None, :])[0])
+            g = int(alg.guarantee(m, d))
+            if dep[i] < g:
+                if not alg.randomized:
+                    raise _degenerate(
+                        run, t, i, pts,
+                        f"{sc.centerpoint} returned a point of depth {dep[i]} < g = {g}",
+                    )  # fmt: skip
+                n_below += 1
+                viol[i] = np.inf
+            if dep[i] < n_f[t, i] + 1:
+                low.append((t, i, int(dep[i]), int(n_f[t, i]), m))
+        if record_every > 0 and t % record_every == 0:
+            ri = t // record_every
+            recS[ri], recD[ri], recV[ri] = s, dep, viol
+        _end_round(
+            nf, record_every > 0 and t % record_every == 0, t // max(record_every, 1),
+            x, eta, y, has, msg, recX, recN, recY, recF, prev,
+        )  # fmt: skip
+        g_col = gam[t][:, None]
+        x = g_col * s + (1.0 - g_col) * x
+    low_arr = np.array(low, dtype=np.int64).reshape(-1, 5)
+    return RunOutcome(x, rec, 0, 0.0, 0, low_arr, n_below)
+
+
+def _run_one(sc: Scenario, inputs: RunInputs, record_every: int, run: int):
+    """(final, recording arrays, n_approx, max_violation) of one run (``_run_full``)."""
+    out = _run_full(sc, inputs, record_every, run)
+    return out.final, out.rec, out.n_approx, out.max_violation
 
 
 def run(sc: Scenario, seed: int = 0, run_index: int = 0, *, record_every: int = 1) -> Transcript:
     """One run of Algorithm 1 with full (or thinned) transcript. Pure in (scenario, seed, run)."""
     _check_supported(sc)
+    if isinstance(record_every, bool) or not isinstance(record_every, int) or record_every < 1:
+        raise ParameterError("record_every", f"must be an int >= 1; got {record_every!r}")
     inputs = build_run_inputs(sc, seed, run_index)
     check_hypotheses(sc, inputs.adj)
-    if record_every < 1:
-        raise ParameterError("record_every", f"must be >= 1; got {record_every}")
-    final, rec, n_approx, max_viol = _run_one(sc, inputs, record_every, run_index)
+    out = _run_full(sc, inputs, record_every, run_index)
     rounds = np.arange(0, sc.iterations, record_every)
     return Transcript(
-        rounds, *rec, final=final, adj=inputs.adj, n_approx=n_approx, max_violation=max_viol
+        rounds,
+        *out.rec,
+        final=out.final,
+        adj=inputs.adj,
+        n_approx=out.n_approx,
+        max_violation=out.max_violation,
+        n_relaxed=out.n_relaxed,
+        low_depth=out.low_depth,
+        n_below_guarantee=out.n_below_guarantee,
+        engine=engine(sc),
+        depth_kind="proof" if sc.dimension not in EXACT_DEPTH_DIMS else "exact",
     )
 
 
-def run_batch(sc: Scenario, seed: int, run_indices, *, check: bool = True):
+def run_batch(sc: Scenario, seed: int, run_indices, *, check: bool = True, details: bool = False):
     """Final states x̄(T) of the given runs, shape (R, n̄, d), with per-run rounding-level
-    centerpoint counts and violations (R,). Pure in (scenario, seed, run)."""
+    centerpoint counts and violations (R,). Pure in (scenario, seed, run).
+
+    details=True adds a fourth element, a dict: ``n_relaxed`` (R,), ``n_below_guarantee``
+    (R,) and ``low_depth``: int rows (run, t, i, depth, n_f, m), every (t, i) of these runs
+    where a centerpoint's depth fell below n_f(t) + 1 (randomized algorithms only)."""
     _check_supported(sc)
     runs = [int(r) for r in np.atleast_1d(run_indices)]
     shared = None if graph_is_random(sc) else build_graphs(sc)
@@ -474,9 +804,23 @@ def run_batch(sc: Scenario, seed: int, run_indices, *, check: bool = True):
     out = np.empty((len(runs), sc.n_normal, sc.dimension))
     n_approx = np.zeros(len(runs), dtype=np.int64)
     viol = np.zeros(len(runs))
+    n_relaxed = np.zeros(len(runs), dtype=np.int64)
+    n_below = np.zeros(len(runs), dtype=np.int64)
+    low = []
     for k, r in enumerate(runs):
         inputs = build_run_inputs(sc, seed, r, shared_adj=shared)
         if shared is None and check:
             check_hypotheses(sc, inputs.adj)
-        out[k], _, n_approx[k], viol[k] = _run_one(sc, inputs, 0, r)
-    return out, n_approx, viol
+        res = _run_full(sc, inputs, 0, r)
+        out[k], n_approx[k], viol[k] = res.final, res.n_approx, res.max_violation
+        n_relaxed[k], n_below[k] = res.n_relaxed, res.n_below_guarantee
+        if res.low_depth.shape[0]:
+            low.append(np.column_stack([np.full(res.low_depth.shape[0], r), res.low_depth]))
+    if not details:
+        return out, n_approx, viol
+    extra = {
+        "n_relaxed": n_relaxed,
+        "n_below_guarantee": n_below,
+        "low_depth": np.concatenate(low) if low else np.zeros((0, 6), np.int64),
+    }
+    return out, n_approx, viol, extra

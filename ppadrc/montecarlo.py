@@ -36,7 +36,7 @@ from .io import atomic_savez, atomic_write_text, dumps, finite_or_null
 from .scenario import Scenario, load_scenario
 
 SUMMARY_SCHEMA = "ppadrc.simulate_summary/v1"
-CHECKPOINT_SCHEMA = "ppadrc.checkpoint/v2"
+CHECKPOINT_SCHEMA = "ppadrc.checkpoint/v3"
 
 #: runs per checkpointed chunk (library and CLI default)
 DEFAULT_CHUNK = 50
@@ -97,13 +97,27 @@ class Progress:
                 self.bar.close()
 
 
-def _chunk_worker(
-    args: tuple[dict, int, int, int],
-) -> tuple[int, np.ndarray, np.ndarray, np.ndarray]:
+#: per-run outputs besides the final values (``simulate``'s keys, the chunk files' arrays)
+RUN_ARRAYS = ("n_approx", "max_violation", "n_relaxed", "n_below_guarantee")
+
+
+def _chunk_worker(args: tuple[dict, int, int, int]) -> tuple[int, np.ndarray, dict]:
     data, seed, start, stop = args
     sc = Scenario.from_json(data)
-    finals, n_approx, viol = dynamics.run_batch(sc, seed, range(start, stop))
-    return start, finals, n_approx, viol
+    finals, n_approx, viol, extra = dynamics.run_batch(sc, seed, range(start, stop), details=True)
+    return start, finals, dict(extra, n_approx=n_approx, max_violation=viol)
+
+
+def warm_up(sc: Scenario, seed: int) -> None:
+    """Compile (or load from numba's cache) every kernel the scenario's runs call, in this
+    process, by running one round of run 0. ``simulate`` calls it before starting worker
+    processes, so the kernels are compiled once and the workers (forked, or loading the cache
+    this wrote) do not compile them again. An error here (the same error run 0 raises in its
+    chunk) is left to the chunk, which reports it with the checkpoint semantics."""
+    try:
+        dynamics.run_batch(sc.replace(iterations=1), seed, [0])
+    except Exception:  # noqa: BLE001 - compilation is the only purpose; the run reports errors
+        return
 
 
 def simulate(
@@ -117,7 +131,12 @@ def simulate(
     progress: bool = False,
 ) -> dict[str, np.ndarray]:
     """Final values of ``runs`` runs: dict with ``finals`` (R, n̄, d), ``n_approx`` (R,),
-    ``max_violation`` (R,). Bit-identical for any ``workers``/``chunk``.
+    ``max_violation`` (R,) (rounding-level centerpoints), ``n_relaxed`` (R,) (accepted under
+    ``centerpoint_depth`` below ceil(m/(d+1))), ``n_below_guarantee`` (R,) (a randomized
+    algorithm below its g) and ``low_depth`` (E, 6) int rows (run, t, i, depth, n_f, m): every
+    (t, i) where a centerpoint's depth fell below n_f(t) + 1. Bit-identical for any
+    ``workers``/``chunk``. With several workers the kernels are compiled once, here, before
+    the pool starts (:func:`warm_up`).
 
     workers: worker processes (None: :func:`default_workers`); at most one per chunk, and a
     single chunk runs in this process. chunk: runs per chunk (None: :data:`DEFAULT_CHUNK`).
@@ -133,21 +152,29 @@ def simulate(
     if not dynamics.graph_is_random(sc):
         dynamics.check_hypotheses(sc, dynamics.build_graphs(sc))
     nb, d = sc.n_normal, sc.dimension
-    finals = np.empty((runs, nb, d))
-    n_approx = np.zeros(runs, dtype=np.int64)
-    viol = np.zeros(runs)
+    arrays = {
+        "finals": np.empty((runs, nb, d)),
+        "n_approx": np.zeros(runs, dtype=np.int64),
+        "max_violation": np.zeros(runs),
+        "n_relaxed": np.zeros(runs, dtype=np.int64),
+        "n_below_guarantee": np.zeros(runs, dtype=np.int64),
+    }
+    low: dict[int, np.ndarray] = {}
     todo = [(s, min(s + chunk, runs)) for s in range(0, runs, chunk)]
     ck = Path(checkpoint_dir) if checkpoint_dir is not None else None
     if ck is not None:
-        todo = _load_checkpoint(ck, sc, seed, chunk, todo, finals, n_approx, viol)
+        todo = _load_checkpoint(ck, sc, seed, chunk, todo, arrays, low)
     resumed = runs - sum(b - a for a, b in todo)
     bar = Progress(runs, f"simulate {sc.name}", progress, initial=resumed)
 
-    def store(start, f, na, v):
+    def store(start, f, extra):
         stop = start + f.shape[0]
-        finals[start:stop], n_approx[start:stop], viol[start:stop] = f, na, v
+        arrays["finals"][start:stop] = f
+        for key in RUN_ARRAYS:
+            arrays[key][start:stop] = extra[key]
+        low[start] = extra["low_depth"]
         if ck is not None:
-            atomic_savez(ck / f"chunk_{start:09d}.npz", finals=f, n_approx=na, max_violation=v)
+            atomic_savez(ck / f"chunk_{start:09d}.npz", finals=f, **extra)
         bar.update(stop - start)
 
     data = sc.to_json()
@@ -156,8 +183,11 @@ def simulate(
         for a, b in todo:
             store(*_chunk_worker((data, seed, a, b)))
     else:
+        warm_up(sc, seed)
         _run_pool(workers, [(data, seed, a, b) for a, b in todo], store)
-    return {"finals": finals, "n_approx": n_approx, "max_violation": viol}
+    parts = [low[k] for k in sorted(low)]
+    arrays["low_depth"] = np.concatenate(parts) if parts else np.zeros((0, 6), np.int64)
+    return arrays
 
 
 def _run_pool(workers: int, jobs: list, store) -> None:
@@ -205,8 +235,8 @@ def checkpoint_manifest(sc: Scenario, seed: int, chunk: int, runs: int) -> dict[
     }
 
 
-def _load_checkpoint(ck: Path, sc, seed, chunk, todo, finals, n_approx, viol):
-    manifest = checkpoint_manifest(sc, seed, chunk, finals.shape[0])
+def _load_checkpoint(ck: Path, sc, seed, chunk, todo, arrays, low):
+    manifest = checkpoint_manifest(sc, seed, chunk, arrays["finals"].shape[0])
     mpath = ck / "manifest.json"
     if mpath.exists():
         try:
@@ -233,14 +263,49 @@ def _load_checkpoint(ck: Path, sc, seed, chunk, todo, finals, n_approx, viol):
         if p.exists():
             with np.load(p) as z:
                 if z["finals"].shape[0] == b - a:
-                    finals[a:b], n_approx[a:b], viol[a:b] = (
-                        z["finals"],
-                        z["n_approx"],
-                        z["max_violation"],
-                    )
+                    arrays["finals"][a:b] = z["finals"]
+                    for key in RUN_ARRAYS:
+                        arrays[key][a:b] = z[key]
+                    low[a] = z["low_depth"]
                     continue
         left.append((a, b))
     return left
+
+
+#: how many low-depth (t, i) a summary lists (all are counted; final_values.npz has them all)
+MAX_LISTED_LOW_DEPTH = 20
+
+
+def centerpoint_summary(sc: Scenario, res: dict[str, np.ndarray]) -> dict[str, Any]:
+    """The centerpoint algorithm of the runs and what its points achieved: engine, guarantee,
+    centerpoints accepted under ``centerpoint_depth`` below ceil(m/(d+1)), a randomized
+    algorithm's misses of its guarantee, and every (run, t, i) where the depth fell below
+    n_f(t) + 1 (there the safety argument does not apply: such runs are reported)."""
+    from .network.from_scenario import scenario_guarantee
+
+    _, text, prob = scenario_guarantee(sc)
+    low = res["low_depth"]
+    cols = ("run", "t", "i", "depth", "n_f", "m")
+    return {
+        "algorithm": sc.centerpoint,
+        "engine": dynamics.engine(sc),
+        "centerpoint_depth": sc.centerpoint_depth,
+        "guarantee": text,
+        "guarantee_probability": prob,
+        "depth": "exact Tukey depth"
+        if sc.dimension in dynamics.EXACT_DEPTH_DIMS
+        else "depth proven by the Tverberg partition (a lower bound)",
+        "relaxed_depth_centerpoints": int(res["n_relaxed"].sum()),
+        "below_guarantee": {
+            "count": int(res["n_below_guarantee"].sum()),
+            "runs_affected": int((res["n_below_guarantee"] > 0).sum()),
+        },
+        "depth_below_n_f_plus_1": {
+            "count": int(low.shape[0]),
+            "runs_affected": int(np.unique(low[:, 0]).size) if low.shape[0] else 0,
+            "listed": [dict(zip(cols, map(int, row))) for row in low[:MAX_LISTED_LOW_DEPTH]],
+        },
+    }
 
 
 def summarize(sc: Scenario, finals: np.ndarray) -> dict[str, Any]:
@@ -269,7 +334,7 @@ def summarize(sc: Scenario, finals: np.ndarray) -> dict[str, Any]:
 def load_scenario_cli(name_or_path: str) -> Scenario:
     """:func:`ppadrc.scenario.load_scenario` for the CLI: a scenario file of dimension d whose
     ``centerpoint`` is missing and whose default does not support d gets an error saying which
-    algorithm to set (the dynamics runs ``KERNEL_ALGORITHM[d]``)."""
+    algorithm to set (``scenario.default_centerpoint``)."""
     try:
         return load_scenario(name_or_path)
     except ParameterError as exc:
@@ -280,8 +345,10 @@ def load_scenario_cli(name_or_path: str) -> Scenario:
             d = int(data["dimension"])
         except Exception:  # noqa: BLE001 - no better hint possible; report the original
             raise exc from None
-        alg = dynamics.KERNEL_ALGORITHM.get(d)
-        if "centerpoint" in data or alg is None:
+        from .scenario import default_centerpoint
+
+        alg = default_centerpoint(d)
+        if "centerpoint" in data:
             raise
         raise ParameterError(
             "centerpoint",
@@ -327,6 +394,9 @@ def simulate_cli(args) -> dict[str, Any]:
         "final_values": res["finals"],
         "n_approx": res["n_approx"],
         "max_violation": res["max_violation"],
+        "n_relaxed": res["n_relaxed"],
+        "n_below_guarantee": res["n_below_guarantee"],
+        "low_depth": res["low_depth"],
     }
     if args.record_every > 0:
         k = min(args.record_runs, runs)
@@ -351,6 +421,7 @@ def simulate_cli(args) -> dict[str, Any]:
             "max_relative_violation": float(res["max_violation"].max()),
             "tolerance_relative": dynamics.ROUNDING_TOL_REL,
         },
+        "centerpoint": centerpoint_summary(sc, res),
         "files": {"final_values": str(out / "final_values.npz")},
     }
     if summary["rho"] is None:

@@ -18,6 +18,11 @@ n = n̄ + |F|         (derived)                  agents; normal ones first (indi
 G(t)                ``graph``                  graph sequence generator or explicit sequence
 T                   ``iterations``             number of iterations
 s_i(t)              ``centerpoint``            registry name of the centerpoint algorithm
+                                               (default: exact2d for d = 2, exact for d = 1, 3,
+                                               4, tverberg for d >= 5)
+g(m, d)             ``centerpoint_depth``      null (the algorithm's own guarantee) or "n/6":
+                                               the paper's 3-D choice (Section VI-B, d = 3 with
+                                               exact): g = ceil(m/6) (ppadrc.dynamics)
 i ∉ N_i^in(t)       ``include_self``           False (default, the paper's reading): s_i(t) is a
                                                centerpoint of the in-neighbours' y_j(t) only;
                                                True: i adds its own y_i(t) (labelled variant)
@@ -98,6 +103,7 @@ FIELDS = (
     "iterations",
     "runs",
     "centerpoint",
+    "centerpoint_depth",
     "include_self",
     "allow_violations",
     "notes",
@@ -125,6 +131,7 @@ class Scenario:
     iterations: int
     runs: int = 1000
     centerpoint: str = "exact2d"
+    centerpoint_depth: str | None = None
     include_self: bool = False
     allow_violations: bool = False
     description: str = ""
@@ -187,7 +194,7 @@ class Scenario:
 
     # ------------------------------------------------------------------ (de)serialisation
     def to_json(self) -> dict[str, Any]:
-        return {
+        out = {
             "schema": SCHEMA,
             "name": self.name,
             "description": self.description,
@@ -204,6 +211,9 @@ class Scenario:
             "allow_violations": self.allow_violations,
             "notes": copy.deepcopy(self.notes),
         }
+        if self.centerpoint_depth is not None:  # absent by default: digests stay as they were
+            out["centerpoint_depth"] = self.centerpoint_depth
+        return out
 
     def digest(self) -> str:
         """Content hash (used to match checkpoints to the scenario that produced them)."""
@@ -234,9 +244,9 @@ class Scenario:
                 iterations=int(data["iterations"]),
                 runs=int(data.get("runs", 1000)),
                 centerpoint=str(
-                    data.get("centerpoint")
-                    or ("exact2d" if int(data["dimension"]) == 2 else "exact")
+                    data.get("centerpoint") or default_centerpoint(int(data["dimension"]))
                 ),
+                centerpoint_depth=data.get("centerpoint_depth"),
                 include_self=include_self,
                 allow_violations=allow_violations,
                 description=str(data.get("description", "")),
@@ -322,11 +332,27 @@ class Scenario:
 
         validate_graph(self.graph, self.n_normal, self.n_faulty)
 
-        alg = get_algorithm(self.centerpoint)
+        try:
+            alg = get_algorithm(self.centerpoint)
+        except ParameterError as exc:
+            raise ParameterError("centerpoint", exc.message) from None
         if alg.dims is not None and d not in alg.dims:
             raise ParameterError(
                 "centerpoint", f"{self.centerpoint!r} supports d in {alg.dims}; got d = {d}"
             )
+        cd = self.centerpoint_depth
+        if cd is not None:
+            if cd not in CENTERPOINT_DEPTHS:
+                raise ParameterError(
+                    "centerpoint_depth",
+                    f"must be null or one of {CENTERPOINT_DEPTHS}; got {cd!r}",
+                )
+            if d != 3 or self.centerpoint != "exact":
+                raise ParameterError(
+                    "centerpoint_depth",
+                    f"{cd!r} is the paper's 3-D choice: it needs dimension 3 and centerpoint "
+                    f"'exact'; got d = {d}, {self.centerpoint!r}",
+                )
 
     def _validate_faulty(self) -> None:
         f = self.faulty
@@ -335,6 +361,16 @@ class Scenario:
         if not isinstance(cnt, int) or cnt < 0:
             raise ParameterError("faulty.count", f"must be an int >= 0; got {cnt!r}")
         validate_strategy(f.get("strategy", {"kind": "silent"}), self.dimension)
+
+
+#: values of ``centerpoint_depth`` besides null
+CENTERPOINT_DEPTHS = ("n/6",)
+
+
+def default_centerpoint(d: int) -> str:
+    """The ``centerpoint`` of a scenario that names none: exact2d (d = 2), exact (d = 1, 3, 4),
+    tverberg (d >= 5: deterministic, with a depth proof)."""
+    return "exact2d" if d == 2 else ("exact" if d <= 4 else "tverberg")
 
 
 def _finite(x: Any) -> bool:

@@ -146,7 +146,7 @@ def test_runs_are_prefix_stable_in_T(name):
         ({"iterations": 0}, "iterations"),
         ({"noise": {"scale": 1.0, "decay": 0.5, "dims": [2]}}, "noise.dims"),
         ({"faulty": {"count": 1, "strategy": {"kind": "teleport"}}}, "faulty.strategy.kind"),
-        ({"centerpoint": "nope"}, "algorithm"),
+        ({"centerpoint": "nope"}, "centerpoint"),
     ],
 )
 def test_bad_scenarios_name_the_parameter(change, param):

@@ -51,6 +51,7 @@ __all__ = [
     "graph_is_random",
     "hypothesis_report",
     "max_window",
+    "scenario_guarantee",
     "validate_graph",
 ]
 
@@ -73,6 +74,29 @@ GRAPH_FIELDS: dict[str, tuple[str, ...]] = {
     ),
     "explicit": ("sequence",),
 }
+
+
+def _ceil_div(q: int):
+    def g(m: int, d: int) -> int:
+        return -(-int(m) // q)
+
+    return g
+
+
+def scenario_guarantee(sc: Scenario) -> tuple[Any, str, float | None]:
+    """(g(m, d), its text, its probability) of the scenario's centerpoint: the registry
+    algorithm's declared guarantee, or g(m, d) = ceil(m/q) under ``centerpoint_depth = "n/q"``
+    (the paper's 3-D choice; deterministic: the kernel accepts no point of smaller depth)."""
+    alg = get_algorithm(sc.centerpoint)
+    cd = getattr(sc, "centerpoint_depth", None)
+    if cd is None:
+        return alg.guarantee, alg.guarantee_text, alg.probability
+    q = int(cd.split("/")[1])
+    text = (
+        f"ceil(m/{q}) (centerpoint_depth {cd!r}: the paper's depth-n/{q} choice; points of "
+        f"{sc.centerpoint!r} with exact depth >= ceil(m/{q}))"
+    )
+    return _ceil_div(q), text, None
 
 
 def graph_is_random(sc: Scenario) -> bool:
@@ -215,7 +239,7 @@ def build_graphs(sc: Scenario, rng: np.random.Generator | None = None) -> np.nda
             T,
             rng,
             d=sc.dimension,
-            guarantee=get_algorithm(sc.centerpoint).guarantee,
+            guarantee=scenario_guarantee(sc)[0],
             include_self=sc.include_self,
             min_normal_in=int(g.get("min_normal_in", 1)),
             max_normal_in=g.get("max_normal_in"),
@@ -339,9 +363,9 @@ def hypothesis_report(sc: Scenario, adj: Any) -> HypothesisReport:
         raise ParameterError(
             "adj", f"has n = {arr.shape[1]} agents; scenario {sc.name!r} has n = {sc.n_agents}"
         )
-    alg = get_algorithm(sc.centerpoint)
+    g_fn, g_text, g_prob = scenario_guarantee(sc)
     nb = sc.n_normal
-    fault = _fault_condition_unchecked(arr, nb, alg.guarantee, sc.dimension, sc.include_self)
+    fault = _fault_condition_unchecked(arr, nb, g_fn, sc.dimension, sc.include_self)
     bound, source = max_window(sc)
     normal = np.ascontiguousarray(arr[:, :nb, :nb])
     reach = _repeatedly_reachable_unchecked(normal, bound, "root_to_all")
@@ -349,8 +373,8 @@ def hypothesis_report(sc: Scenario, adj: Any) -> HypothesisReport:
         scenario=sc.name,
         reading=reading_of(sc.include_self),
         centerpoint=sc.centerpoint,
-        guarantee=alg.guarantee_text,
-        guarantee_probability=alg.probability,
+        guarantee=g_text,
+        guarantee_probability=g_prob,
         max_window=bound,
         max_window_source=source,
         fault=fault,

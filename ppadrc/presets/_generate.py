@@ -71,8 +71,10 @@ def _search(n, d, target, extra=None):
     raise RuntimeError("no seed found")
 
 
-def _base(name, desc, x0, faulty, graph, noise, step, centerpoint, notes, include_self=False):
-    return {
+def _base(
+    name, desc, x0, faulty, graph, noise, step, centerpoint, notes, include_self=False, **extra
+):
+    out = {
         "schema": "ppadrc.scenario/v1",
         "name": name,
         "description": desc,
@@ -89,6 +91,8 @@ def _base(name, desc, x0, faulty, graph, noise, step, centerpoint, notes, includ
         "allow_violations": False,
         "notes": notes,
     }
+    out.update(extra)
+    return out
 
 
 def main() -> None:
@@ -183,6 +187,29 @@ def main() -> None:
             "paper_mu_A": 2.75,
         },
     )
+    approx = json.loads(json.dumps(presets["paper-3d"]))
+    approx.update(
+        name="paper-3d-approx",
+        description="Section VI-B with the paper's depth-n/6 centerpoint: as paper-3d, with "
+        "g(m, 3) = ceil(m/6) in the fault condition and the kernel's acceptance "
+        "(centerpoint_depth n/6), so each normal robot hears one random faulty robot and >= 6 "
+        "random normal robots",
+        centerpoint_depth="n/6",
+    )
+    approx["graph"]["min_normal_in"] = 6
+    approx["notes"].update(
+        centerpoint="the paper's depth-n/6 choice (Har-Peled et al., Section VI-B), which "
+        "ppadrc does not implement: the exact Tukey-median kernel runs (depth >= ceil(m/4) when "
+        "a double of that depth exists, which satisfies n/6), and when none exists (README F5) "
+        "the point it found is accepted if its exact depth is >= ceil(m/6); the fault "
+        "condition uses g(m, 3) = ceil(m/6)",
+        graph="each round every normal robot hears one uniformly chosen faulty robot and a "
+        "uniformly random set of k >= 6 of the 9 other normal robots: |N_i^in(t)| = k + 1 = m; "
+        "the n/6 algorithm needs n_f = 1 < ceil(m/6), i.e. m >= 7 (README F14: the paper "
+        "prints the /4 condition, which the n/6 algorithm does not meet at m = 5, 6). Rounds "
+        "whose normal subgraph is not rooted are redrawn (max_window = 1)",
+    )
+    presets["paper-3d-approx"] = approx
     xp = np.round(np.random.default_rng(7).uniform(-1, 1, size=(5, 2)), 4)
     xq = xp.copy()
     xq[0] += [0.1, 0.2]

@@ -91,20 +91,33 @@ def fault_strategies(
 # ----------------------------------------------------------------------------------------------
 
 
-def _min_normal_in(d: int, n_f: int, speaks: int, include_self: bool, m_min: int) -> int:
-    """Fewest normal in-neighbours that satisfy (d+1)·n_f < |N_in| + [self] with
-    |N_in| = normal + n_f (i.e. normal >= d·n_f + 1 - [self]) and give a received set of
-    >= m_min points (normal + [self] + the ``speaks`` faulty ones that send)."""
+def _min_normal_in(
+    d: int, n_f: int, speaks: int, include_self: bool, m_min: int, g=None, cap: int = 64
+) -> int:
+    """Fewest normal in-neighbours a that satisfy the fault condition with n_f faulty
+    in-neighbours and give a received set of >= m_min points (a + [self] + the ``speaks``
+    faulty ones that send). With m = a + n_f + [self]: without ``g`` (the exact algorithms)
+    (d+1)·n_f < m, i.e. a >= d·n_f + 1 - [self]; with g(m, d) (any registered algorithm)
+    n_f < g(m, d) and, for d = 2, 3, (d+1)·n_f < m (``network.fault_condition``); ``cap + 1``
+    when no a <= cap works."""
     s = int(include_self)
-    return max(d * n_f + 1 - s, m_min - s - speaks, 0)
+    if g is None:
+        return max(d * n_f + 1 - s, m_min - s - speaks, 0)
+    for a in range(max(m_min - s - speaks, 0), cap + 1):
+        m = a + n_f + s
+        if m >= 1 and n_f < g(m, d) and (d not in (2, 3) or (d + 1) * n_f < m):
+            return a
+    return cap + 1
 
 
-def _need(d: int, n_f: int, silent: bool, include_self: bool, m_min: int) -> int:
-    return _min_normal_in(d, n_f, 0 if silent else n_f, include_self, m_min)
+def _need(d: int, n_f: int, silent: bool, include_self: bool, m_min: int, g=None) -> int:
+    return _min_normal_in(d, n_f, 0 if silent else n_f, include_self, m_min, g)
 
 
 @st.composite
-def _explicit_graph(draw, nb: int, nf: int, d: int, include_self: bool, silent: bool, m_min):
+def _explicit_graph(
+    draw, nb: int, nf: int, d: int, include_self: bool, silent: bool, m_min, g=None
+):
     """An explicit sequence of period P (repeated by the scenario) as
     ``{"kind": "explicit", "sequence": <ppadrc.graph_sequence/v1>, "max_window": P}``.
 
@@ -137,10 +150,10 @@ def _explicit_graph(draw, nb: int, nf: int, d: int, include_self: bool, silent: 
         for i in range(nb):
             ins = {j for j, ii in normal if ii == i}
             fl = sorted(f for f, ii in links if ii == i)
-            while fl and _need(d, len(fl), silent, include_self, m_min) > nb - 1:
+            while fl and _need(d, len(fl), silent, include_self, m_min, g) > nb - 1:
                 fl.pop()
             for j in range(nb):
-                if len(ins) >= _need(d, len(fl), silent, include_self, m_min):
+                if len(ins) >= _need(d, len(fl), silent, include_self, m_min, g):
                     break
                 if j != i:
                     ins.add(j)
@@ -176,6 +189,7 @@ def scenarios(
     partial_noise: bool | None = None,
     extreme_values: bool = False,
     states: str | None = None,
+    centerpoint: str | None = None,
 ):
     """A valid PP-ADRC scenario (``Scenario``) within the paper's hypotheses (module docstring).
 
@@ -186,11 +200,21 @@ def scenarios(
     (None). Initial states: small integers (duplicates, collinear subsets) or floats, 0.0 or
     of magnitude >= TINY unless ``extreme_values`` (then any finite double, subnormals included,
     in the states and the faulty agents' placements: mixed magnitudes);
-    ``states`` = "grid" or "floats" picks one of the two (None: either)."""
-    from ..scenario import Scenario
+    ``states`` = "grid" or "floats" picks one of the two (None: either).
+    centerpoint: a registered algorithm valid for d (None: the scenario default, exact2d for
+    d = 2, exact for d = 1, 3, 4, tverberg for d >= 5); the fault condition then uses its
+    guarantee g(m, d) (module docstring), and the received sets of the exact algorithms in
+    d >= 3 keep m >= d + 3 (F5; the approximate ones need no such floor)."""
+    from ..scenario import Scenario, default_centerpoint
 
+    alg_name = default_centerpoint(d) if centerpoint is None else centerpoint
+    g = None
+    if centerpoint is not None:
+        from ..geometry.registry import get_algorithm
+
+        g = get_algorithm(centerpoint).guarantee
     self_ = draw(st.booleans()) if include_self is None else bool(include_self)
-    m_min = d + 3 if d >= 3 else 1
+    m_min = d + 3 if d >= 3 and alg_name == "exact" else 1
     nb_lo = max(2, m_min + 1 - int(self_))
     if max_normal < nb_lo:
         raise InvalidArgument(
@@ -212,7 +236,7 @@ def scenarios(
     kind = draw(st.sampled_from(graph_kinds))
     if kind == "complete":
         # every normal agent hears the nb - 1 others and all nf faulty agents
-        while nf and _min_normal_in(d, nf, 0 if silent else nf, self_, m_min) > nb - 1:
+        while nf and _min_normal_in(d, nf, 0 if silent else nf, self_, m_min, g) > nb - 1:
             nf -= 1
         graph = {"kind": "complete"}
     elif kind == "random_in_neighbourhoods":
@@ -220,10 +244,10 @@ def scenarios(
         k_f = {"all": nf, "one_random": min(1, nf)}.get(links)
         if k_f is None:
             k_f = draw(st.integers(0, nf))
-        while k_f and _min_normal_in(d, k_f, 0 if silent else k_f, self_, m_min) > nb - 1:
+        while k_f and _min_normal_in(d, k_f, 0 if silent else k_f, self_, m_min, g) > nb - 1:
             k_f -= 1
             nf = k_f if links == "all" else nf
-        lo = max(1, _min_normal_in(d, k_f, 0 if silent else k_f, self_, m_min))
+        lo = max(1, _min_normal_in(d, k_f, 0 if silent else k_f, self_, m_min, g))
         graph = {
             "kind": "random_in_neighbourhoods",
             "min_normal_in": lo,
@@ -235,7 +259,7 @@ def scenarios(
         if draw(st.booleans()):
             graph["max_normal_in"] = draw(st.integers(lo, nb - 1))
     elif kind == "explicit":
-        graph = draw(_explicit_graph(nb, nf, d, self_, silent, m_min))
+        graph = draw(_explicit_graph(nb, nf, d, self_, silent, m_min, g))
     else:
         raise InvalidArgument(f"unknown graph kind {kind!r}; use {GRAPH_KINDS}")
 
@@ -269,7 +293,7 @@ def scenarios(
             "step_size": step,
             "iterations": draw(st.integers(1, max_iterations)),
             "runs": 10,
-            "centerpoint": "exact2d" if d == 2 else "exact",
+            "centerpoint": alg_name,
             "include_self": self_,
         }
     )

@@ -1,0 +1,90 @@
+"""Cold start of the README's first simulation: ``ppadrc simulate --scenario paper-2d``.
+
+Copies the ``ppadrc`` package (sources and preset data only, no ``__pycache__``, so numba has no
+cached kernel) into a fresh temporary directory, puts it first on ``PYTHONPATH`` and times the
+command there twice: cold (empty numba cache: everything compiles) and warm (the cache the cold
+run wrote). Prints one JSON object with both wall times, the command and the machine's load.
+
+Usage: ``python benchmarks/cold_start.py [--scenario paper-2d] [--runs N] [--workers W]``
+(defaults: the scenario's own runs, the CLI's default workers).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--scenario", default="paper-2d")
+    ap.add_argument("--runs", type=int, default=None)
+    ap.add_argument("--workers", type=int, default=None)
+    args = ap.parse_args()
+    with tempfile.TemporaryDirectory(prefix="ppadrc-cold-") as tmp:
+        tmp = Path(tmp)
+        shutil.copytree(
+            ROOT / "ppadrc",
+            tmp / "ppadrc",
+            ignore=shutil.ignore_patterns("__pycache__", "*.nbi", "*.nbc", "*.pyc"),
+        )
+        assert not list((tmp / "ppadrc").rglob("*.nbi")), "copy holds numba caches"
+        env = dict(os.environ, PYTHONPATH=str(tmp), NUMBA_CACHE_DIR="")
+        env.pop("NUMBA_CACHE_DIR")
+        check = subprocess.run(
+            [sys.executable, "-c", "import ppadrc; print(ppadrc.__file__)"],
+            env=env,
+            capture_output=True,
+            text=True,
+            check=True,
+            cwd=tmp,
+        ).stdout.strip()
+        if not check.startswith(str(tmp)):
+            raise SystemExit(f"the copy is not the package imported: {check}")
+        cmd = [sys.executable, "-m", "ppadrc.cli", "simulate", "--scenario", args.scenario]
+        if args.runs is not None:
+            cmd += ["--runs", str(args.runs)]
+        if args.workers is not None:
+            cmd += ["--workers", str(args.workers)]
+        result = {"command": " ".join(["ppadrc"] + cmd[3:]), "package_copy": str(tmp)}
+        for label in ("cold", "warm"):
+            out = tmp / f"out-{label}"
+            load = os.getloadavg()[0]
+            t0 = time.perf_counter()
+            cpu0 = os.times()
+            proc = subprocess.run(
+                cmd + ["--out", str(out), "--no-progress"],
+                env=env,
+                capture_output=True,
+                text=True,
+                cwd=tmp,
+            )
+            wall = time.perf_counter() - t0
+            cpu1 = os.times()
+            if proc.returncode != 0:
+                raise SystemExit(f"{label} run failed ({proc.returncode}): {proc.stderr[-2000:]}")
+            result[label] = {
+                "wall_s": round(wall, 2),
+                "cpu_children_s": round(
+                    (cpu1.children_user - cpu0.children_user)
+                    + (cpu1.children_system - cpu0.children_system),
+                    2,
+                ),
+                "load_average_before": load,
+            }
+            if label == "cold":
+                result["cache_files_written"] = len(list((tmp / "ppadrc").rglob("*.nbi")))
+    print(json.dumps(result, indent=1))
+
+
+if __name__ == "__main__":
+    main()
