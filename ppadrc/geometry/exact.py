@@ -56,7 +56,9 @@ Limits (documented, tested):
   ~1e-9 of the data span may be reported infeasible, so the returned depth is the Tukey median
   depth up to such numerically empty levels (it is exact as a depth of the returned point).
 * Cost: O(n^d) hyperplanes and O(n^{d+1}) exact orientation tests, LPs of up to 2 C(n, d) rows;
-  ``MAX_N`` caps n per dimension (about 1-3 s worst case on one core).
+  ``MAX_N`` caps n per dimension for ``tukey_median`` (about 1-3 s worst case on one core; the
+  hyperplane table grows as n^d, so memory bounds it too). Above ``MAX_N`` the registry entry
+  uses cutting planes (``exact_centerpoint``, below).
 * Input is scaled by a power of two with the shared guard (``_scaling``): any magnitudes are
   exact (tiny coordinates included); only spans beyond about 2**1021 raise
   ``DegenerateInputError``. The LPs run in the frame of the whole set, so a depth region inside a
@@ -64,6 +66,17 @@ Limits (documented, tested):
   is then still exact (verified) or ``DegenerateInputError``.
 * numba compilation on a cold cache takes minutes (this module ~1-2 min, plus the depth module's
   kernels); ``cache=True`` makes later imports fast.
+
+Method choice of the registry entry ``exact`` (``exact_centerpoint``), by (n, d):
+
+* d = 1: the lower median (any n; the deepest point, depth >= ceil(n/2));
+* d = 2, 3, 4 and n <= MAX_N[d] (400, 60, 25): ``tukey_median`` above (the deepest point up to
+  numerically empty levels; results unchanged from earlier versions);
+* d = 2, 3, 4 and n > MAX_N[d]: ``cutting_plane.cutting_plane_centerpoint``: a point of exact
+  depth >= ceil(n/(d+1)) (a centerpoint, not necessarily the deepest point), certified by its
+  exact depth, without enumerating the O(n^d) halfspaces. No n limit: its memory is O(n) for the
+  data plus O(4e6) floats of oracle work buffers; time grows with the exact depth
+  (d = 3: O(n^2 log n), d = 4: O(n^3 log n) per verified candidate).
 
 The batched 3-D numba kernel (``exact3d_batch``, the registry's ``compute_batch`` for d = 3) lives
 in ``exact3d``; its public names are re-exported here. The constraint system (hyperplane table,
@@ -97,7 +110,7 @@ from .exact3d import (  # noqa: F401
 from .registry import CenterpointAlgorithm, register
 
 # n limits per dimension for ``tukey_median`` (measured worst case about 1-3 s on one core)
-MAX_N = {1: 100_000, 2: 400, 3: 60, 4: 25}
+MAX_N = {2: 400, 3: 60, 4: 25}
 
 _FEAS_TOL = 1e-9  # LP feasibility of a level (unit-scaled LP coordinates)
 _THIN_TOL = 1e-9  # margins below this count as an (numerically) empty interior
@@ -655,7 +668,7 @@ def _scale(pts: np.ndarray) -> tuple[np.ndarray, int]:
 
 
 def tukey_median(points) -> tuple[np.ndarray, dict]:
-    """Deepest point (Tukey median) of ``points`` (n, d), d <= 4, n <= MAX_N[d].
+    """Deepest point (Tukey median) of ``points`` (n, d), d <= 4, n <= MAX_N[d] (any n for d = 1).
 
     Returns (point (d,), certificate). The point's exact depth (``certificate["depth"]``,
     computed by ``halfspace_depth``) is at least ceil(n/(d+1)); otherwise
@@ -671,9 +684,11 @@ def tukey_median(points) -> tuple[np.ndarray, dict]:
     n, d = pts.shape
     if d > 4:
         raise ParameterError("points", f"exact Tukey median implemented for d <= 4; got d={d}")
-    if n > MAX_N[d]:
+    if d > 1 and n > MAX_N[d]:
         raise ParameterError(
-            "points", f"exact Tukey median limited to n <= {MAX_N[d]} for d={d}; got n={n}"
+            "points",
+            f"exact Tukey median limited to n <= {MAX_N[d]} for d={d} (O(n^d) hyperplane table); "
+            f"got n={n}; exact_centerpoint serves larger n with a certified centerpoint",
         )
     g = guarantee(n, d)
     P, e = _scale(pts)
@@ -798,18 +813,31 @@ def tukey_median(points) -> tuple[np.ndarray, dict]:
     return point, cert
 
 
+def exact_centerpoint(points) -> tuple[np.ndarray, dict]:
+    """The registry's ``exact``: ``tukey_median`` for d = 1 and for n <= MAX_N[d], else the
+    cutting-plane centerpoint (module docstring, "Method choice"). Returns (point, certificate);
+    ``certificate["depth"]`` is the exact depth (>= ceil(n/(d+1)), or DegenerateInputError)."""
+    pts = as_points(points)
+    n, d = pts.shape
+    if d == 1 or d > 4 or n <= MAX_N[d]:
+        return tukey_median(pts)
+    from .cutting_plane import cutting_plane_centerpoint
+
+    return cutting_plane_centerpoint(pts)
+
+
 def _compute(points: np.ndarray, rng: np.random.Generator):
-    return tukey_median(points)
+    return exact_centerpoint(points)
 
 
 def _compute_batch(sets: np.ndarray, rng: np.random.Generator):
     B, n, d = sets.shape
-    if d == 3:
+    if d == 3 and n <= MAX_N[3]:
         return exact3d_batch(sets, climb=True, on_failure="raise")
     points = np.empty((B, d))
     depths = np.empty(B, dtype=np.int64)
     for b in range(B):
-        p, cert = tukey_median(sets[b])
+        p, cert = exact_centerpoint(sets[b])
         points[b], depths[b] = p, cert["depth"]
     return points, depths
 
@@ -817,14 +845,18 @@ def _compute_batch(sets: np.ndarray, rng: np.random.Generator):
 register(
     CenterpointAlgorithm(
         name="exact",
-        summary="Tukey median (deepest point) by Chebyshev-centre LPs over depth-region "
-        "halfspaces with exact side counts, verified with the exact depth; d <= 4, "
-        f"n <= {MAX_N[2]} (d=2), {MAX_N[3]} (d=3), {MAX_N[4]} (d=4); numba batch kernel for "
-        f"d=3, n <= {BATCH_MAX_N}",
+        summary="d=1: lower median; d=2,3,4 with n <= "
+        f"{MAX_N[2]} (d=2), {MAX_N[3]} (d=3), {MAX_N[4]} (d=4): Tukey median (deepest point) by "
+        "Chebyshev-centre LPs over depth-region halfspaces with exact side counts; larger n: "
+        "a centerpoint by cutting planes (LP over valid halfspace cuts, floating-point "
+        "separation oracle); every point verified with the exact depth; numba batch kernel "
+        f"for d=3, n <= {BATCH_MAX_N}",
         guarantee=guarantee,
         guarantee_text="ceil(n/(d+1)) (centerpoint theorem), verified exactly; "
         "DegenerateInputError when no float64 point reaches it",
-        complexity="O(n^(d+1)) exact orientation tests + O(log n) LPs with O(n^d) rows",
+        complexity="n <= MAX_N[d]: O(n^(d+1)) exact orientation tests + O(log n) LPs with "
+        "O(n^d) rows; larger n: per cutting-plane round O(m n) cuts, one small LP, an oracle of "
+        "O(n log n) (d=2) / O(s n log n) (d=3, 4), plus the exact depth of the candidate",
         reference="Tukey depth regions as intersections of halfspaces through d data points "
         "(references.md); LP: scipy HiGHS; exact depth: ppadrc.geometry.depth",
         compute=_compute,

@@ -17,6 +17,9 @@ Method (per point set X of n points, target depth k = ceil(n/3)):
    point it can certify (``centerpoint2d_one``: depth below k with a rigorous distance bound to
    D_k) and the Python API raises ``DegenerateInputError`` — never a silent wrong answer.
 
+Sets with n > ``KERNEL_MAX_N`` (200) are served by the cutting-plane centerpoint
+(``cutting_plane``; same guarantee, certified by the exact depth) through the registry.
+
 Cost O(n^3) predicate evaluations per set (tiny n: the dynamics' neighbourhoods), no allocation
 in the hot loop beyond small buffers. The returned point is always accompanied by its exact
 depth, which is the certificate.
@@ -405,9 +408,18 @@ def exact2d_batch(point_sets, counts=None, *, strict: bool = True):
     return out, depths
 
 
+#: largest n served by the O(n^3) pair-halfplane kernel (its buffers are O(n^2)); larger sets
+#: use the cutting-plane centerpoint (``cutting_plane``)
+KERNEL_MAX_N = 200
+
+
 def _compute(points: np.ndarray, rng: np.random.Generator):
-    pts, dep = exact2d_batch(points[None, :, :])
     n = points.shape[0]
+    if n > KERNEL_MAX_N:
+        from .cutting_plane import cutting_plane_centerpoint
+
+        return cutting_plane_centerpoint(points)
+    pts, dep = exact2d_batch(points[None, :, :])
     return pts[0], {
         "target_depth": guarantee(n),
         "exact_depth": int(dep[0]),
@@ -416,23 +428,35 @@ def _compute(points: np.ndarray, rng: np.random.Generator):
 
 
 def _compute_batch(sets: np.ndarray, rng: np.random.Generator):
-    return exact2d_batch(sets)
+    b, n, _ = sets.shape
+    if n <= KERNEL_MAX_N:
+        return exact2d_batch(sets)
+    from .cutting_plane import cutting_plane_centerpoint
+
+    out = np.empty((b, 2))
+    depths = np.empty(b, dtype=np.int64)
+    for s in range(b):
+        p, cert = cutting_plane_centerpoint(sets[s])
+        out[s], depths[s] = p, cert["depth"]
+    return out, depths
 
 
 register(
     CenterpointAlgorithm(
         name="exact2d",
-        summary="Exact 2-D centerpoint: intersect the pair-induced halfplanes of the depth "
-        "region D_ceil(n/3), verify the candidate's depth exactly",
+        summary="Exact 2-D centerpoint: n <= 200: intersect the pair-induced halfplanes of the "
+        "depth region D_ceil(n/3); n > 200: cutting planes (LP over valid halfplane cuts, "
+        "angular-sweep separation oracle); every candidate's depth verified exactly",
         guarantee=lambda n, d: guarantee(n, d),
         guarantee_text="depth >= ceil(n/3) (deterministic, verified exactly; DegenerateInputError "
         "when the depth region holds no floating-point point)",
-        complexity="O(n^3) predicates per set; batched numba kernel",
+        complexity="n <= 200: O(n^3) predicates per set, batched numba kernel; n > 200: cutting "
+        "planes, O(n log n) per round (angular-sweep oracle, exact angular-sweep depth)",
         reference="Centerpoint theorem; depth region as intersection of pair halfplanes "
         "(Rousseeuw & Ruts 1998); exact verification by angular sweep",
         compute=_compute,
         compute_batch=_compute_batch,
         dims=(2,),
-        max_n=200,
+        max_n=None,
     )
 )
