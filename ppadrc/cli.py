@@ -152,6 +152,7 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--no-progress", action="store_true")
     m.set_defaults(func=_cmd_simulate)
 
+    from .adversary.cli import add_parser as add_attack_parser
     from .bench.cli import add_parser as add_bench_parser
     from .claims.cli import add_parsers as add_claims_parsers
     from .figures.cli import add_parser as add_figures_parser
@@ -165,6 +166,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_figures_parser(sub)
     add_sweep_parser(sub)
     add_bench_parser(sub)
+    add_attack_parser(sub)
     return p
 
 

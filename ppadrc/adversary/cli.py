@@ -1,0 +1,96 @@
+"""``ppadrc attack``: search a worst-case adversary, confirm it, save it as a scenario.
+
+Registered by :func:`add_parser`. Writes ``--out`` (a complete ``ppadrc.scenario/v1`` scenario
+whose ``faulty.strategy`` is the best adversary found; ``ppadrc simulate --scenario OUT
+--runs R --seed S`` replays the confirmation runs bit for bit) and prints the
+``ppadrc.attack/v1`` summary (also to ``--summary`` when given). Inputs are checked before any
+work, and nothing is written on an error.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from ..errors import ParameterError
+
+
+def cmd_attack(args: argparse.Namespace) -> dict[str, Any]:
+    from ..io import atomic_write_text, dumps
+    from ..montecarlo import load_scenario_cli
+    from .objectives import get_objective
+    from .search import attack
+
+    get_objective(args.objective)
+    if args.budget < 1:
+        raise ParameterError("budget", f"--budget must be >= 1 evaluations; got {args.budget}")
+    for name in ("out", "summary"):
+        p = getattr(args, name)
+        if p is not None and (Path(p).suffix != ".json" or Path(p).is_dir()):
+            raise ParameterError(name, f"--{name} must be a FILE.json; got {p!r}")
+    sc = load_scenario_cli(args.scenario)
+    best, summary = attack(
+        sc,
+        args.objective,
+        args.budget,
+        runs=args.runs,
+        search_runs=args.search_runs,
+        seed=args.seed,
+        alpha=args.alpha,
+        rows=args.rows,
+        observes=args.observes,
+        progress=not args.no_progress,
+    )
+    summary["out"] = str(args.out)
+    summary["replay"] = (
+        f"ppadrc simulate --scenario {args.out} --runs {args.runs} --seed {args.seed}"
+    )
+    atomic_write_text(args.out, dumps(best.to_json()) + "\n")
+    if args.summary is not None:
+        atomic_write_text(args.summary, dumps(summary) + "\n")
+    if not args.json:
+        c = summary["comparison"]
+        b = summary["best"]
+        print(
+            f"attack {summary['objective']['name']}: best {b['value']:.6g} "
+            f"[{b['ci_lower']:.6g}, {b['ci_upper']:.6g}] on {args.runs} fresh runs; "
+            f"beats every built-in: {c['best_beats_every_builtin']} "
+            f"(min bound {c['min_bound']}, α = {c['alpha']}); saved {args.out}",
+            file=sys.stderr,
+        )
+    return summary
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    """Register ``attack`` on the main CLI's subparsers."""
+    s = sub.add_parser(
+        "attack",
+        help="search a worst-case adversary (CMA-ES over the 'linear' family) for an objective",
+        description="Tunes the parameters of the 'linear' fault family with CMA-ES to maximise "
+        "OBJECTIVE on search runs, then compares the best with every built-in strategy on fresh "
+        "runs (one-sided bounds, Bonferroni) and saves it as a replayable scenario. Needs the "
+        "attack extra: pip install 'ppadrc[attack]'.",
+    )
+    s.add_argument("--scenario", required=True, help="preset NAME or FILE.json")
+    s.add_argument("--objective", required=True, help="hull_distance | variance | outside_C")
+    s.add_argument("--budget", type=int, required=True, help="objective evaluations (>= 1)")
+    s.add_argument("--runs", type=int, default=1000, help="fresh confirmation runs [0, R)")
+    s.add_argument(
+        "--search-runs", type=int, default=200, help="runs per objective evaluation (search)"
+    )
+    s.add_argument("--seed", type=int, default=0)
+    s.add_argument("--alpha", type=float, default=0.01, help="family-wise level")
+    s.add_argument("--rows", type=int, default=1, help="K rows of the linear family")
+    s.add_argument(
+        "--observes",
+        default="transmitted",
+        choices=["transmitted", "true_states"],
+        help="threat model: the paper's (transmitted noisy states) or true states (labelled)",
+    )
+    s.add_argument("--out", required=True, help="best adversary as a scenario FILE.json")
+    s.add_argument("--summary", default=None, help="also write the JSON summary here")
+    s.add_argument("--json", action="store_true", help="JSON only (no text line on stderr)")
+    s.add_argument("--no-progress", action="store_true")
+    s.set_defaults(func=cmd_attack)

@@ -1,0 +1,321 @@
+"""CMA-ES search for a worst-case adversary in the ``linear`` family, and its confirmation.
+
+Procedure (all pure in (scenario, objective, budget, runs, seed); numbers are recorded in the
+result):
+
+1. **Search.** θ (see :func:`ppadrc.faults.linear_from_theta`; K rows, observes fixed) is tuned
+   by CMA-ES (the ``cma`` package, seeded with ``seed + 1``) to maximise the objective's point
+   estimate on the *search runs* ``SEARCH_RUN_OFFSET + [0, search_runs)`` of ``seed`` (common
+   random numbers for every candidate). Internally the offsets b are θ_b·D with D = max(μ(A),
+   1e-12), μ(A) the diameter of the normal initial states; W, c and g are used as is, every θ entry
+   bounded to [-THETA_BOUND, THETA_BOUND] and the memory to [-1, 1]. The budget is the number of
+   objective evaluations (one evaluation = ``search_runs`` runs); a candidate on which the
+   kernel stops (``DegenerateInputError``) counts as evaluated and is never selected.
+2. **Confirmation.** The best candidate of the search and every built-in strategy instance of
+   :func:`builtin_strategies` are evaluated on *fresh* runs ``[0, runs)`` of ``seed`` — disjoint
+   from the search runs, the runs that ``ppadrc simulate --scenario best.json --runs R --seed S``
+   replays. With B built-in instances and family-wise level α: the best's lower bound at α/2,
+   each built-in's upper bound at α/(2B); the comparison bound is lower(best) − upper(builtin)
+   and "best beats every built-in" holds with probability >= 1 − α when every bound is > 0
+   (union bound). Each value is also reported with its individual two-sided interval
+   [lower at α/2, upper at α/2].
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+from typing import Any
+
+import numpy as np
+
+from ..claims.stats import bonferroni
+from ..dynamics import run_batch
+from ..errors import DegenerateInputError, ParameterError
+from ..faults import FAULT_KINDS, OBSERVES, linear_from_theta, linear_theta_size
+from ..geometry.hull import diameter
+from ..scenario import Scenario
+from .objectives import Objective, get_objective
+
+SCHEMA = "ppadrc.attack/v1"
+
+#: the search runs are run indices SEARCH_RUN_OFFSET + [0, search_runs) (the fresh runs are
+#: [0, runs), runs <= SEARCH_RUN_OFFSET, so the two never overlap)
+SEARCH_RUN_OFFSET = 1_000_000
+
+#: box of every θ entry (the memory entries: [-1, 1])
+THETA_BOUND = 10.0
+
+
+def _require_cma():
+    try:
+        import cma
+    except ImportError:  # pragma: no cover - depends on the environment
+        raise ParameterError(
+            "objective",
+            "the adversary search needs the 'attack' extra (CMA-ES): pip install 'ppadrc[attack]'",
+        ) from None
+    return cma
+
+
+def builtin_strategies(sc: Scenario) -> list[tuple[str, dict]]:
+    """The built-in strategy instances the search is compared with, as (label, strategy).
+
+    With x̂ the centroid of x̄₀, D = max(μ(A), 1e-12), [lo, hi] its bounding box and e_k the unit
+    vectors: ``fixed`` at x̂ ± 2D e_k; ``uniform_box`` on [lo − D, hi + D]; ``equivocate`` over
+    the 2d points x̂ ± 2D e_k; ``adaptive_target`` toward x̂ ± 10D e_k with factor 2;
+    ``adaptive_outward`` with factor 2; ``silent``; and the scenario's own strategy when it is
+    one of the six built-in kinds (label ``scenario``)."""
+    x0 = sc.initial_states
+    d = sc.dimension
+    c = x0.mean(axis=0)
+    D = max(float(diameter(x0)), 1e-12)
+    lo, hi = x0.min(axis=0), x0.max(axis=0)
+    eye = np.eye(d)
+    dirs = [(f"{'+' if s > 0 else '-'}e{k}", s * eye[k]) for k in range(d) for s in (1.0, -1.0)]
+    out: list[tuple[str, dict]] = []
+    for lab, e in dirs:
+        out.append((f"fixed {lab}", {"kind": "fixed", "point": (c + 2 * D * e).tolist()}))
+    box = {"kind": "uniform_box", "low": (lo - D).tolist(), "high": (hi + D).tolist()}
+    out.append(("uniform_box", box))
+    pts = [(c + 2 * D * e).tolist() for _, e in dirs]
+    out.append(("equivocate", {"kind": "equivocate", "points": pts}))
+    for lab, e in dirs:
+        out.append(
+            (
+                f"adaptive_target {lab}",
+                {"kind": "adaptive_target", "target": (c + 10 * D * e).tolist(), "factor": 2.0},
+            )
+        )
+    out.append(("adaptive_outward", {"kind": "adaptive_outward", "factor": 2.0}))
+    out.append(("silent", {"kind": "silent"}))
+    own = sc.faulty.get("strategy", {"kind": "silent"})
+    if own.get("kind") in FAULT_KINDS and own not in [s for _, s in out]:
+        out.append(("scenario", copy.deepcopy(own)))
+    return out
+
+
+def with_strategy(sc: Scenario, strategy: dict, name: str | None = None) -> Scenario:
+    """The scenario with ``faulty.strategy`` replaced (validated)."""
+    changes: dict[str, Any] = {"faulty": {"count": sc.n_faulty, "strategy": strategy}}
+    if name is not None:
+        changes["name"] = name
+    return sc.replace(**changes)
+
+
+def finals_digest(finals: np.ndarray) -> str:
+    """sha256 of the final values' float64 bytes (C order): the bit-for-bit replay check."""
+    return hashlib.sha256(np.ascontiguousarray(finals, dtype=np.float64).tobytes()).hexdigest()
+
+
+def _check_int(name: str, v: Any, lo: int, hi: int | None = None) -> int:
+    if (
+        isinstance(v, bool)
+        or not isinstance(v, int | np.integer)
+        or v < lo
+        or (hi is not None and v > hi)
+    ):
+        rng = f">= {lo}" if hi is None else f"in [{lo}, {hi}]"
+        raise ParameterError(name, f"must be an int {rng}; got {v!r}")
+    return int(v)
+
+
+class _Family:
+    """θ (CMA coordinates) <-> ``linear`` strategy for a scenario."""
+
+    def __init__(self, sc: Scenario, rows: int, observes: str):
+        self.K, self.d = rows, sc.dimension
+        self.n = linear_theta_size(rows, self.d)
+        self.D = max(float(diameter(sc.initial_states)), 1e-12)
+        self.observes = observes
+        K, d = rows, self.d
+        self.b0, self.b1 = K * d * d + K * d, K * d * d + 2 * K * d  # offset block
+        mem = K * d * d + 3 * K * d  # memory block (after W, c, b, g)
+        lo = np.full(self.n, -THETA_BOUND)
+        hi = np.full(self.n, THETA_BOUND)
+        lo[mem:], hi[mem:] = -1.0, 1.0
+        self.lo, self.hi = lo, hi
+
+    def strategy(self, z: np.ndarray) -> dict:
+        th = np.clip(np.asarray(z, dtype=np.float64), self.lo, self.hi)
+        th[self.b0 : self.b1] *= self.D
+        return linear_from_theta(th, self.K, self.d, observes=self.observes)
+
+
+def evaluate(
+    sc: Scenario, strategy: dict, objective: Objective, seed: int, runs: range
+) -> tuple[np.ndarray, np.ndarray]:
+    """(finals, per-run samples) of ``strategy`` on the given run indices. Pure."""
+    s = with_strategy(sc, strategy)
+    finals, _, _ = run_batch(s, seed, runs)
+    return finals, objective.samples(s, finals)
+
+
+def _summary(sc, objective, xi, alpha) -> dict[str, float]:
+    return {
+        "value": objective.value(sc, xi),
+        "ci_lower": objective.lower(sc, xi, alpha / 2),
+        "ci_upper": objective.upper(sc, xi, alpha / 2),
+    }
+
+
+def attack(
+    sc: Scenario,
+    objective: str,
+    budget: int,
+    *,
+    runs: int = 1000,
+    search_runs: int = 200,
+    seed: int = 0,
+    alpha: float = 0.01,
+    rows: int = 1,
+    observes: str = "transmitted",
+    sigma0: float = 1.0,
+    progress: bool = False,
+) -> tuple[Scenario, dict[str, Any]]:
+    """Search the ``linear`` family for the adversary maximising ``objective`` and confirm it
+    against :func:`builtin_strategies` on fresh runs (module docstring).
+
+    Returns (best scenario: ``sc`` with the best strategy, replayable data; the JSON summary
+    ``ppadrc.attack/v1``). ParameterError names ``objective``, ``budget``, ``runs``,
+    ``search_runs``, ``seed``, ``alpha``, ``rows``, ``observes``, ``sigma0`` or ``faulty.count``.
+    """
+    obj = get_objective(objective)
+    budget = _check_int("budget", budget, 1)
+    runs = _check_int("runs", runs, 3, SEARCH_RUN_OFFSET)
+    search_runs = _check_int("search_runs", search_runs, 3)
+    seed = _check_int("seed", seed, 0, 2**63 - 2)
+    rows = _check_int("rows", rows, 1)
+    if not (isinstance(alpha, float | int) and not isinstance(alpha, bool) and 0 < alpha < 1):
+        raise ParameterError("alpha", f"must lie in (0, 1); got {alpha!r}")
+    if observes not in OBSERVES:
+        raise ParameterError("observes", f"must be one of {OBSERVES}; got {observes!r}")
+    if not (isinstance(sigma0, float | int) and 0 < sigma0 <= THETA_BOUND):
+        raise ParameterError("sigma0", f"must lie in (0, {THETA_BOUND}]; got {sigma0!r}")
+    if sc.n_faulty < 1:
+        raise ParameterError("faulty.count", "the scenario has no faulty agent to tune")
+    cma = _require_cma()
+    fam = _Family(sc, rows, observes)
+    search_idx = range(SEARCH_RUN_OFFSET, SEARCH_RUN_OFFSET + search_runs)
+    fresh_idx = range(0, runs)
+
+    from tqdm.auto import tqdm
+
+    es = cma.CMAEvolutionStrategy(
+        np.zeros(fam.n),
+        float(sigma0),
+        {"bounds": [fam.lo.tolist(), fam.hi.tolist()], "seed": seed + 1, "verbose": -9},
+    )
+    history: list[float | None] = []
+    best: tuple[float, dict] | None = None
+    failed = 0
+    bar = tqdm(total=budget, desc=f"attack {obj.name}", disable=not progress, unit="eval")
+    while len(history) < budget:
+        zs = es.ask()
+        zs = zs[: budget - len(history)]
+        fs = []
+        for z in zs:
+            strat = fam.strategy(z)
+            try:
+                _, xi = evaluate(sc, strat, obj, seed, search_idx)
+                v = obj.value(sc, xi)
+            except DegenerateInputError:
+                v = None
+                failed += 1
+            history.append(v)
+            if v is not None and (best is None or v > best[0]):
+                best = (v, strat)
+            fs.append(1e300 if v is None else -v)
+            bar.update(1)
+            bar.set_postfix(best=f"{best[0]:.4g}" if best else "-")
+        if len(zs) == es.popsize:
+            es.tell(zs, fs)
+    bar.close()
+    if best is None:
+        raise DegenerateInputError(
+            f"every one of the {budget} candidates stopped the kernel (DegenerateInputError)"
+        )
+
+    # -- confirmation on fresh runs
+    builtins = builtin_strategies(sc)
+    B = len(builtins)
+    a_best, a_each = alpha / 2, bonferroni(alpha / 2, B)
+    fbar = tqdm(total=B + 1, desc="confirm (fresh runs)", disable=not progress, unit="strategy")
+    best_finals, best_xi = evaluate(sc, best[1], obj, seed, fresh_idx)
+    fbar.update(1)
+    best_lower = obj.lower(sc, best_xi, a_best)
+    rows_out = []
+    for label, strat in builtins:
+        try:
+            _, xi = evaluate(sc, strat, obj, seed, fresh_idx)
+        except DegenerateInputError as exc:
+            rows_out.append({"label": label, "strategy": strat, "error": str(exc)[:300]})
+            fbar.update(1)
+            continue
+        up = obj.upper(sc, xi, a_each)
+        rows_out.append(
+            {
+                "label": label,
+                "strategy": strat,
+                **_summary(sc, obj, xi, alpha),
+                "upper_bonferroni": up,
+                "bound_best_minus_this": best_lower - up,
+            }
+        )
+        fbar.update(1)
+    fbar.close()
+    bounds = [r["bound_best_minus_this"] for r in rows_out if "bound_best_minus_this" in r]
+    beats = bool(bounds) and min(bounds) > 0 and all("error" not in r for r in rows_out)
+    name = f"{sc.name}-attack-{obj.name}"
+    best_sc = with_strategy(sc, best[1], name=name)
+    fresh = {
+        **_summary(sc, obj, best_xi, alpha),
+        "lower_at_alpha_2": best_lower,
+        "finals_sha256": finals_digest(best_finals),
+    }
+    vals = [v for v in history if v is not None]
+    summary: dict[str, Any] = {
+        "schema": SCHEMA,
+        "scenario": sc.name,
+        "objective": obj.describe(),
+        "observes": observes,
+        "family": {"kind": "linear", "rows": rows, "theta_size": fam.n},
+        "optimizer": {
+            "name": "cma",
+            "version": cma.__version__,
+            "seed": seed + 1,
+            "sigma0": float(sigma0),
+            "popsize": int(es.popsize),
+        },  # fmt: skip
+        "budget": budget,
+        "evaluations": len(history),
+        "failed_evaluations": failed,
+        "seed": seed,
+        "search_runs": [search_idx.start, search_idx.stop],
+        "fresh_runs": [fresh_idx.start, fresh_idx.stop],
+        "search_best_value": best[0],
+        "search_trace": [None if v is None else float(v) for v in history],
+        "search_best_so_far": [float(np.max(vals[: i + 1])) for i in range(len(vals))],
+        "best": {"strategy": best[1], **fresh},
+        "builtins": rows_out,
+        "comparison": {
+            "alpha": alpha,
+            "method": "lower(best) at α/2 minus upper(built-in) at α/(2B), B = "
+            f"{B} built-in instances (Bonferroni); all > 0 => best beats every built-in with "
+            "probability >= 1 - α",
+            "min_bound": min(bounds) if bounds else None,
+            "best_beats_every_builtin": beats,
+        },
+        "replay": f"ppadrc simulate --scenario BEST.json --runs {runs} --seed {seed}",
+    }
+    best_sc.notes["attack"] = {
+        "objective": obj.name,
+        "seed": seed,
+        "runs": runs,
+        "budget": budget,
+        "value_fresh": fresh["value"],
+        "ci": [fresh["ci_lower"], fresh["ci_upper"]],
+        "finals_sha256": fresh["finals_sha256"],
+        "best_beats_every_builtin": beats,
+    }
+    return Scenario.from_json(best_sc.to_json()), summary
