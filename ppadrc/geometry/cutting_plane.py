@@ -215,7 +215,8 @@ def _sweep_batch(W: np.ndarray, top: int) -> tuple[np.ndarray, np.ndarray, np.nd
     lo = np.searchsorted(flat, (phi + off).ravel(), side="right")
     hi = np.searchsorted(flat, (phi + math.pi + off).ravel(), side="left")
     c = (hi - lo).reshape(B, 2 * n).astype(float)
-    c = np.where(nz.any(axis=1)[:, None], c, np.inf)
+    # zero-width gaps (equal breakpoints) are not half-planes of a generic direction
+    c = np.where(nz.any(axis=1)[:, None] & (nxt - bp > 1e-12), c, np.inf)
     best = np.argmin(c, axis=1)
     bc = c[np.arange(B), best]
     bphi = phi[np.arange(B), best]
