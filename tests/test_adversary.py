@@ -105,6 +105,25 @@ def test_wrong_length_vector_in_an_adversary_names_the_field(tmp_path, capsys, c
     assert rc == 2 and err["parameter"] == field
 
 
+def test_missing_cma_names_the_extra(monkeypatch):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "cma", None)  # import cma raises ImportError
+    with pytest.raises(ParameterError) as exc:
+        attack(small(), "variance", 2)
+    assert exc.value.parameter == "cma" and "ppadrc[attack]" in exc.value.message
+
+
+def test_linear_runs_are_independent_of_the_batch():
+    """A run with the linear family (random push on) is a pure function of (scenario, seed,
+    run): the same bits alone or in any batch, in any order."""
+    sc = small({**LIN, "random": [[1.0, -0.5]]}, T=8)
+    both, _, _ = dynamics.run_batch(sc, 9, [4, 1])
+    one, _, _ = dynamics.run_batch(sc, 9, [1])
+    assert np.array_equal(both[1], one[0])
+    assert np.array_equal(both[0], dynamics.run(sc, 9, 4).final)
+
+
 def test_other_bad_input_is_named():
     for kw, name in [
         ({"runs": 2}, "runs"),

@@ -50,9 +50,9 @@ THETA_BOUND = 10.0
 def _require_cma():
     try:
         import cma
-    except ImportError:  # pragma: no cover - depends on the environment
+    except ImportError:
         raise ParameterError(
-            "objective",
+            "cma",
             "the adversary search needs the 'attack' extra (CMA-ES): pip install 'ppadrc[attack]'",
         ) from None
     return cma
