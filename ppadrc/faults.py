@@ -1,8 +1,11 @@
 """Byzantine fault strategies.
 
 A faulty agent may send a different vector to each normal out-neighbour at every round. A
-strategy is a deterministic function of (round t, recipient r, what it has observed — the
-transmitted noisy states y(t) of the round — and its own RNG stream). The per-run RNG draws are
+strategy is a deterministic function of (round t, recipient r, what it has observed and its own
+RNG stream). Observation model (the paper's threat model): the transmitted noisy states y(t) of
+the round (rushing: seen before it sends), the graph G(t) and its own past messages. Reading
+the true states x(t) is a separate threat model, labelled in the scenario (``linear`` with
+``observes: "true_states"``); no built-in kind reads them. The per-run RNG draws are
 made up front (``draw_fault_randomness``) so that the dynamics kernel is a pure function of its
 array inputs; the message rule itself is :func:`faulty_message` (numba), used by the kernel and
 by :func:`messages_for_round`. ``tests/reference.py`` re-implements the rules from this
@@ -32,8 +35,8 @@ Parametrized family (for the adversary search, :mod:`ppadrc.adversary`):
 6/7 ``linear``         a per-recipient, per-round affine function of what the adversary observes.
                        Fields: ``deviation`` W (K, d, d), ``direction`` c (K, d), ``offset`` b
                        (K, d), ``random`` g (K, d) (default 0), ``memory`` m (K,) with
-                       |m_q| <= 1 (default 0), ``round_shift``
-                       s (int >= 0, default 0), ``min_spread`` (>= 0, default 1e-12) and
+                       |m_q| <= 1 (default 0), ``round_shift`` s (int >= 0, default 0),
+                       ``min_spread`` (>= 0, default 1e-12) and
                        ``observes``: ``"transmitted"`` (default, code 6: the paper's threat
                        model, o = y(t), the round's noisy transmissions, rushing) or
                        ``"true_states"`` (code 7: a separate, labelled threat model that reads
