@@ -35,6 +35,10 @@ from ..errors import ParameterError
 from ._predicates import PERMS, det_sign, orient2d
 from ._scaling import SCALE_FAILED, pow2_exponent_with, scale_exact, scale_rows
 
+# filter constants of the fast path (see "d = 3, 4: ... fast path" below): the ``det_sign`` bound
+_FAST_BOUND = {3: (4.0 * 3 + 2.0 * 6 + 4.0) * 2.0**-53, 4: (4.0 * 4 + 2.0 * 24 + 4.0) * 2.0**-53}
+_UFLOW_F = 2.0**-1000
+
 
 def _prepare(points, queries) -> tuple[np.ndarray, np.ndarray]:
     pts = as_points(points, "points")
@@ -551,15 +555,30 @@ def halfspace_depth(points, queries) -> np.ndarray:
     if d > 4:
         raise ParameterError("points", f"exact depth is implemented for d <= 4; got d={d}")
     perms, psigns = PERMS[d]
-    if d == 3:
-        return _depth_nd(
-            P, Q, _combos(3, 1), _combos(3, 2), _combos(3, 1), _combos(3, 2), perms, psigns
-        )
-    # d == 4: top level s=0 -> E sizes: full d-s-2 = 2, dir d-s-1 = 3; level3 at s=1: 1 and 2
-    return _depth_nd(
-        P, Q, _combos(4, 2), _combos(4, 3), _combos(4, 1), _combos(4, 2), perms, psigns
-    )
+    return _depth_nd_fast(P, Q, *_combo_tables(d), perms, psigns, _FAST_BOUND[d])
 
+
+def _combo_tables(d: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Unit-row combinations of the recursion: (full, dir) at the top level and at the 3-D
+    level. d = 3: top = the 3-D level (s = 0: 1 and 2 unit rows); d = 4: top s = 0 takes 2 and
+    3 unit rows, the 3-D level (s = 1) 1 and 2."""
+    if d == 3:
+        return _combos(3, 1), _combos(3, 2), _combos(3, 1), _combos(3, 2)
+    return _combos(4, 2), _combos(4, 3), _combos(4, 1), _combos(4, 2)
+
+
+def _halfspace_depth_reference(points, queries) -> np.ndarray:
+    """The unfiltered recursion (every sign through ``det_sign``), d = 3, 4: the reference the
+    fast path is tested against (same exact decisions, same values)."""
+    P, Q = _prepare(points, queries)
+    d = P.shape[1]
+    if d not in (3, 4):
+        raise ParameterError("points", f"the reference recursion is for d = 3, 4; got d={d}")
+    perms, psigns = PERMS[d]
+    return _depth_nd(P, Q, *_combo_tables(d), perms, psigns)
+
+
+_FAST_BOUND3 = _FAST_BOUND[3]
 
 # numba-callable exact depth of one query for d = 3 (used by batched 3-D centerpoint kernels)
 _CF3 = _combos(3, 1)
@@ -577,7 +596,7 @@ def depth3d_one(P, z, cf, cd, perms, psigns):
     """
     Q = np.empty((1, 3))
     Q[0] = z
-    return _depth_nd(P, Q, cf, cd, cf, cd, perms, psigns)[0]
+    return _depth_nd_fast(P, Q, cf, cd, cf, cd, perms, psigns, _FAST_BOUND3)[0]
 
 
 @njit(cache=True)
@@ -618,3 +637,537 @@ def depth2d_one(P, zx, zy):
         np.empty(m),
         np.empty(m, dtype=np.int64),
     )
+
+
+# ----------------------------------------------------------------------------------------------
+# d = 3, 4: the same recursion with float filters on precomputed differences (the fast path)
+# ----------------------------------------------------------------------------------------------
+#
+# Every decision of the recursion above is the sign of a determinant det[S', v_a, v_b] (S' the
+# fixed leading rows, one more than the level's S) or det[S', v_i, e_c] with a unit row. The
+# fast path evaluates these in floating point from the rounded differences V = fl(P - z):
+# W_i = the cofactor vector with det[S', v_i, y] = W_i . y (d = 3, S' = {v_k}: W_i = v_k x v_i;
+# d = 4, S' = {v_u, v_k}: W_i from the Pluecker coordinates of v_u ^ v_k), and the same
+# expression over absolute values, Wa_i . |y|, which is the permanent of |[S'; v_i; y]|. The
+# float value errs by at most gamma_h times that permanent, h <= 10 the longest chain of
+# roundings from an input difference to the result (difference, products, sums); the filter
+# uses the bound of ``det_sign`` ((4d + 2 d! + 4) eps, i.e. 28 eps for d = 3 and 68 eps for
+# d = 4, far above gamma_10) plus ``_UFLOW`` (intermediate quantities are below 50 in magnitude,
+# so gradual underflow adds far less than 2**-1000). A sign is taken from the float value only
+# when it lies outside the bound; otherwise the exact ``det_sign`` of the original rows decides.
+# The angular order inside a great circle is pre-sorted by a float pseudo-angle (projections
+# onto the circle's plane; any float error only costs time), then verified with exact
+# comparisons in O(n) (exact merge sort when the verification fails), as in the 2-D sweep.
+# Results are identical to the reference recursion (the same exact decisions).
+
+
+@njit(cache=True)
+def _sdet_exact(A, B, s1, P, a, b, z, perms, psigns):
+    _set_data_row(A, B, s1, P, a, z)
+    _set_data_row(A, B, s1 + 1, P, b, z)
+    return det_sign(A, B, P.shape[1], perms, psigns)
+
+
+@njit(cache=True)
+def _radix_sort_keys(key, order, m, buf, rbuf, cnt):
+    """order[:m] := positions 0..m-1 sorted by key (values in [0, 4)) quantized to 32 bits (LSD
+    radix sort, 4 passes of 8 bits; stable). A pre-sort only: the caller verifies it exactly."""
+    ka = rbuf[:m]
+    kb = rbuf[m : 2 * m]
+    oa = order
+    ob = buf
+    for t in range(m):
+        ka[t] = np.uint32(min(key[t] * 1073741824.0, 4294967295.0))
+        oa[t] = t
+    for sh in range(0, 32, 8):
+        cnt[:] = 0
+        for t in range(m):
+            cnt[(ka[t] >> np.uint32(sh)) & np.uint32(255)] += 1
+        tot = 0
+        for r in range(256):
+            c = cnt[r]
+            cnt[r] = tot
+            tot += c
+        for t in range(m):
+            r = (ka[t] >> np.uint32(sh)) & np.uint32(255)
+            p = cnt[r]
+            cnt[r] = p + 1
+            kb[p] = ka[t]
+            ob[p] = oa[t]
+        ka, kb = kb, ka
+        oa, ob = ob, oa
+    # 4 passes: the result is back in (order, rbuf[:m])
+
+
+@njit(cache=True)
+def _sweep_fast(P, z, V, Va, W, Wa, sub, ns, Qb, nq, vol, A, B, s1, perms, psigns, bc, wk):
+    """F over the 2-D plane span(S')^⊥ for the vectors V[sub[:ns]] (same value as
+    ``_sweep_level``). Qb[:nq]: float orthonormal basis of span(S'), vol its float volume (only
+    used for the pre-sort key). wk: work arrays (key, order, half, rep, pre, buf)."""
+    d = P.shape[1]
+    if ns == 0:
+        return 0
+    key, order, half, rep, pre, buf, rbuf, cnt = wk
+    r0 = sub[0]
+    e1 = V[r0].copy()
+    for j in range(nq):
+        t = 0.0
+        for c in range(d):
+            t += e1[c] * Qb[j, c]
+        for c in range(d):
+            e1[c] -= t * Qb[j, c]
+    ivol = 1.0 / vol if vol > 2.0**-1000 else 1.0
+    jref = -1
+    sref = 0
+    for t in range(ns):
+        i = sub[t]
+        det = 0.0
+        perm = 0.0
+        for c in range(d):
+            det += W[r0, c] * V[i, c]
+            perm += Wa[r0, c] * Va[i, c]
+        bnd = bc * perm + _UFLOW_F
+        if det > bnd:
+            h = 0
+        elif det < -bnd:
+            h = 1
+        else:
+            _set_data_row(A, B, s1, P, r0, z)
+            _set_data_row(A, B, s1 + 1, P, i, z)
+            cs = det_sign(A, B, d, perms, psigns)
+            if cs > 0:
+                h = 0
+            elif cs < 0:
+                h = 1
+            else:
+                if jref < 0:
+                    for j in range(d):
+                        _set_data_row(A, B, s1, P, r0, z)
+                        _set_unit_row(A, B, s1 + 1, j)
+                        sg = det_sign(A, B, d, perms, psigns)
+                        if sg != 0:
+                            jref = j
+                            sref = sg
+                            break
+                _set_data_row(A, B, s1, P, i, z)
+                _set_unit_row(A, B, s1 + 1, jref)
+                h = 0 if det_sign(A, B, d, perms, psigns) == sref else 1
+        half[t] = h
+        x = 0.0
+        for c in range(d):
+            x += e1[c] * V[i, c]
+        y = det * ivol
+        if h == 1:
+            x = -x
+            y = -y
+        if y < 0.0:
+            y = 0.0
+        if x >= 0.0:
+            ang = y / (x + y) if x + y > 0.0 else 0.0
+        else:
+            ang = 1.0 - x / (y - x)
+        if not (ang >= 0.0 and ang <= 2.0):  # NaN from under/overflow: any key is correct
+            ang = 0.0
+        key[t] = 2.0 * h + ang
+    _radix_sort_keys(key, order, ns, buf, rbuf, cnt)
+    # one pass: verify the order exactly and group equal directions (equal = comparison 0)
+    ok = True
+    g = 0
+    size = 0
+    pre[0] = 0
+    for t in range(ns):
+        if t > 0:
+            if half[order[t - 1]] != half[order[t]]:
+                cm = -1 if half[order[t - 1]] < half[order[t]] else 1
+            else:
+                ia = sub[order[t - 1]]
+                ib = sub[order[t]]
+                det = 0.0
+                perm = 0.0
+                for c in range(d):
+                    det += W[ia, c] * V[ib, c]
+                    perm += Wa[ia, c] * Va[ib, c]
+                bnd = bc * perm + _UFLOW_F
+                if det > bnd:
+                    cm = -1
+                elif det < -bnd:
+                    cm = 1
+                else:
+                    cm = -_sdet_exact(A, B, s1, P, ia, ib, z, perms, psigns)
+            if cm > 0:
+                ok = False
+                break
+            if cm != 0:
+                pre[g + 1] = size
+                g += 1
+                size = 0
+        if size == 0:
+            rep[g] = sub[order[t]]
+        size += 1
+    if not ok:  # exact merge sort, then group
+        width = 1
+        while width < ns:
+            lo = 0
+            while lo < ns:
+                mid = min(lo + width, ns)
+                hi = min(lo + 2 * width, ns)
+                a = lo
+                b = mid
+                k = lo
+                while a < mid and b < hi:
+                    if half[order[b]] != half[order[a]]:
+                        cm = -1 if half[order[b]] < half[order[a]] else 1
+                    else:
+                        ia = sub[order[b]]
+                        ib = sub[order[a]]
+                        det = 0.0
+                        perm = 0.0
+                        for c in range(d):
+                            det += W[ia, c] * V[ib, c]
+                            perm += Wa[ia, c] * Va[ib, c]
+                        bnd = bc * perm + _UFLOW_F
+                        if det > bnd:
+                            cm = -1
+                        elif det < -bnd:
+                            cm = 1
+                        else:
+                            cm = -_sdet_exact(A, B, s1, P, ia, ib, z, perms, psigns)
+                    if cm < 0:
+                        buf[k] = order[b]
+                        b += 1
+                    else:
+                        buf[k] = order[a]
+                        a += 1
+                    k += 1
+                while a < mid:
+                    buf[k] = order[a]
+                    a += 1
+                    k += 1
+                while b < hi:
+                    buf[k] = order[b]
+                    b += 1
+                    k += 1
+                lo += 2 * width
+            order[:ns] = buf[:ns]
+            width *= 2
+        g = 0
+        size = 0
+        for t in range(ns):
+            if t > 0:
+                if half[order[t - 1]] != half[order[t]]:
+                    cm = -1 if half[order[t - 1]] < half[order[t]] else 1
+                else:
+                    ia = sub[order[t - 1]]
+                    ib = sub[order[t]]
+                    det = 0.0
+                    perm = 0.0
+                    for c in range(d):
+                        det += W[ia, c] * V[ib, c]
+                        perm += Wa[ia, c] * Va[ib, c]
+                    bnd = bc * perm + _UFLOW_F
+                    if det > bnd:
+                        cm = -1
+                    elif det < -bnd:
+                        cm = 1
+                    else:
+                        cm = -_sdet_exact(A, B, s1, P, ia, ib, z, perms, psigns)
+                if cm != 0:
+                    pre[g + 1] = size
+                    g += 1
+                    size = 0
+            if size == 0:
+                rep[g] = sub[order[t]]
+            size += 1
+    pre[g + 1] = size
+    ng = g + 1
+    for t in range(ng):
+        pre[t + 1] += pre[t]
+    for t in range(ng):
+        pre[ng + t + 1] = pre[ng + t] + (pre[t + 1] - pre[t])
+    best = 0
+    b = 0
+    for a in range(ng):
+        if b < a + 1:
+            b = a + 1
+        while b < a + ng:
+            ia = rep[a]
+            ib = rep[b - ng] if b >= ng else rep[b]
+            det = 0.0
+            perm = 0.0
+            for c in range(d):
+                det += W[ia, c] * V[ib, c]
+                perm += Wa[ia, c] * Va[ib, c]
+            bnd = bc * perm + _UFLOW_F
+            if det > bnd:
+                sg = 1
+            elif det < -bnd:
+                sg = -1
+            else:
+                sg = _sdet_exact(A, B, s1, P, ia, ib, z, perms, psigns)
+            if sg > 0:
+                b += 1
+            else:
+                break
+        w = pre[b] - pre[a]
+        if w > best:
+            best = w
+    return ns - best
+
+
+@njit(cache=True)
+def _fill_w(V, Va, C, nc, s, u, kk, W, Wa):
+    """W_i, Wa_i (module comment) for i in C[:nc], S' = {v_kk} (s = 0, d = 3) or
+    S' = {v_u, v_kk} (s = 1, d = 4)."""
+    if s == 0:
+        k0, k1, k2 = V[kk, 0], V[kk, 1], V[kk, 2]
+        a0, a1, a2 = Va[kk, 0], Va[kk, 1], Va[kk, 2]
+        for q in range(nc):
+            i = C[q]
+            x0, x1, x2 = V[i, 0], V[i, 1], V[i, 2]
+            y0, y1, y2 = Va[i, 0], Va[i, 1], Va[i, 2]
+            W[i, 0] = k1 * x2 - k2 * x1
+            W[i, 1] = k2 * x0 - k0 * x2
+            W[i, 2] = k0 * x1 - k1 * x0
+            Wa[i, 0] = a1 * y2 + a2 * y1
+            Wa[i, 1] = a2 * y0 + a0 * y2
+            Wa[i, 2] = a0 * y1 + a1 * y0
+        return
+    # d = 4: p_ij = u_i w_j - u_j w_i (w = v_kk), minor(cols i<j<l) = a_i p_jl - a_j p_il + a_l p_ij
+    p = np.empty((4, 4))
+    pa = np.empty((4, 4))
+    for i in range(4):
+        for j in range(i + 1, 4):
+            p[i, j] = V[u, i] * V[kk, j] - V[u, j] * V[kk, i]
+            pa[i, j] = Va[u, i] * Va[kk, j] + Va[u, j] * Va[kk, i]
+    for q in range(nc):
+        i = C[q]
+        x0, x1, x2, x3 = V[i, 0], V[i, 1], V[i, 2], V[i, 3]
+        y0, y1, y2, y3 = Va[i, 0], Va[i, 1], Va[i, 2], Va[i, 3]
+        # W[c] = (-1)^(3 + c) minor(cols != c)
+        W[i, 0] = -(x1 * p[2, 3] - x2 * p[1, 3] + x3 * p[1, 2])
+        W[i, 1] = x0 * p[2, 3] - x2 * p[0, 3] + x3 * p[0, 2]
+        W[i, 2] = -(x0 * p[1, 3] - x1 * p[0, 3] + x3 * p[0, 1])
+        W[i, 3] = x0 * p[1, 2] - x1 * p[0, 2] + x2 * p[0, 1]
+        Wa[i, 0] = y1 * pa[2, 3] + y2 * pa[1, 3] + y3 * pa[1, 2]
+        Wa[i, 1] = y0 * pa[2, 3] + y2 * pa[0, 3] + y3 * pa[0, 2]
+        Wa[i, 2] = y0 * pa[1, 3] + y1 * pa[0, 3] + y3 * pa[0, 1]
+        Wa[i, 3] = y0 * pa[1, 2] + y1 * pa[0, 2] + y2 * pa[0, 1]
+
+
+@njit(cache=True)
+def _normalize(Qb, r, d):
+    """Scale row r of Qb to unit length (float; pre-sort keys only, so rounding is harmless);
+    returns its former length (0.0 leaves the row as it is). Scaled by the largest entry first
+    so that tiny rows (2**-600) neither underflow nor divide by zero."""
+    mx = 0.0
+    for c in range(d):
+        mx = max(mx, abs(Qb[r, c]))
+    if mx == 0.0:
+        return 0.0
+    nrm = 0.0
+    for c in range(d):
+        Qb[r, c] /= mx
+        nrm += Qb[r, c] * Qb[r, c]
+    nrm = np.sqrt(nrm)
+    for c in range(d):
+        Qb[r, c] /= nrm
+    return nrm * mx
+
+
+@njit(cache=True)
+def _level3_fast(P, z, V, Va, C, nc, s, u, A, B, cf, cd, perms, psigns, bc, W, Wa, wk):
+    """F over the 3-D subspace span(S)^⊥, S = {} (d = 3, s = 0) or {v_u} (d = 4, s = 1; rows
+    [:1] of A - B hold it); same value as ``_level3``."""
+    d = P.shape[1]
+    if nc == 0:
+        return 0
+    best = nc
+    done = np.zeros(nc, dtype=np.bool_)
+    sub = np.empty(nc, dtype=np.int64)
+    Qb = np.zeros((2, d))
+    nq = 0
+    vol0 = 1.0
+    if s == 1:
+        for c in range(d):
+            Qb[0, c] = V[u, c]
+        vol0 = _normalize(Qb, 0, d)
+        nq = 1
+    for k in range(nc):
+        if done[k]:
+            continue
+        kk = C[k]
+        _fill_w(V, Va, C, nc, s, u, kk, W, Wa)
+        # orthonormal basis of span(S'), S' = S + {v_kk} (floats: pre-sort key only)
+        t = 0.0
+        for c in range(d):
+            Qb[nq, c] = V[kk, c]
+        for j in range(nq):
+            t = 0.0
+            for c in range(d):
+                t += Qb[nq, c] * Qb[j, c]
+            for c in range(d):
+                Qb[nq, c] -= t * Qb[j, c]
+        vol = vol0 * _normalize(Qb, nq, d)
+        # reference E' (d - s - 1 unit rows) with det[S, v_kk, E'] != 0
+        eref = -1
+        sref = 0
+        for e in range(cd.shape[0]):
+            _set_data_row(A, B, s, P, kk, z)
+            for tt in range(cd.shape[1]):
+                _set_unit_row(A, B, s + 1 + tt, cd[e, tt])
+            sg = det_sign(A, B, d, perms, psigns)
+            if sg != 0:
+                eref = e
+                sref = sg
+                break
+        nsame = 0
+        npar = 0
+        ns = 0
+        for q in range(nc):
+            i = C[q]
+            par = True
+            for c in range(d):
+                if abs(W[i, c]) > bc * Wa[i, c] + _UFLOW_F:
+                    par = False
+                    break
+            if par:
+                for e in range(cf.shape[0]):
+                    _set_data_row(A, B, s, P, kk, z)
+                    _set_data_row(A, B, s + 1, P, i, z)
+                    for tt in range(cf.shape[1]):
+                        _set_unit_row(A, B, s + 2 + tt, cf[e, tt])
+                    if det_sign(A, B, d, perms, psigns) != 0:
+                        par = False
+                        break
+            if par:
+                npar += 1
+                _set_data_row(A, B, s, P, i, z)
+                for tt in range(cd.shape[1]):
+                    _set_unit_row(A, B, s + 1 + tt, cd[eref, tt])
+                if det_sign(A, B, d, perms, psigns) == sref:
+                    nsame += 1
+                    done[q] = True
+            else:
+                sub[ns] = i
+                ns += 1
+        _set_data_row(A, B, s, P, kk, z)
+        v = min(nsame, npar - nsame) + _sweep_fast(
+            P, z, V, Va, W, Wa, sub, ns, Qb, nq + 1, vol, A, B, s + 1, perms, psigns, bc, wk
+        )
+        if v < best:
+            best = v
+    return best
+
+
+@njit(cache=True)
+def _work(n):
+    return (
+        np.empty(n),
+        np.empty(n, dtype=np.int64),
+        np.empty(n, dtype=np.int64),
+        np.empty(n, dtype=np.int64),
+        np.zeros(2 * n + 1, dtype=np.int64),
+        np.empty(n, dtype=np.int64),
+        np.empty(2 * n, dtype=np.uint32),
+        np.empty(256, dtype=np.int64),
+    )
+
+
+@njit(cache=True)
+def _depth_nd_fast(P, Q, cf_top, cd_top, cf_3, cd_3, perms, psigns, bc):
+    """Same values as ``_depth_nd`` (d = 3, 4), with the float-filtered recursion."""
+    n, d = P.shape
+    out = np.empty(Q.shape[0], dtype=np.int64)
+    A = np.zeros((d, d))
+    B = np.zeros((d, d))
+    C = np.empty(n, dtype=np.int64)
+    V = np.empty((n, d))
+    Va = np.empty((n, d))
+    W = np.empty((n, d))
+    Wa = np.empty((n, d))
+    wk = _work(n)
+    inP = np.empty(n, dtype=np.bool_)
+    same = np.empty(n, dtype=np.bool_)
+    sub = np.empty(n, dtype=np.int64)
+    for q in range(Q.shape[0]):
+        z = Q[q].copy()
+        nc = 0
+        neq = 0
+        for i in range(n):
+            eq = True
+            for c in range(d):
+                V[i, c] = P[i, c] - z[c]
+                Va[i, c] = abs(V[i, c])
+                if P[i, c] != z[c]:
+                    eq = False
+            if eq:
+                neq += 1
+            else:
+                C[nc] = i
+                nc += 1
+        if d == 3:
+            f = _level3_fast(
+                P,
+                z,
+                V,
+                Va,
+                C[:nc].copy(),
+                nc,
+                0,
+                0,
+                A,
+                B,
+                cf_top,
+                cd_top,
+                perms,
+                psigns,
+                bc,
+                W,
+                Wa,
+                wk,
+            )
+        else:
+            Cq = C[:nc].copy()
+            f = nc
+            done = np.zeros(nc, dtype=np.bool_)
+            for k in range(nc):
+                if done[k]:
+                    continue
+                _split_parallel(A, B, 0, P, z, Cq, nc, k, cf_top, cd_top, perms, psigns, inP, same)
+                nsame = 0
+                npar = 0
+                ns = 0
+                for t in range(nc):
+                    if inP[t]:
+                        npar += 1
+                        if same[t]:
+                            nsame += 1
+                            done[t] = True
+                    else:
+                        sub[ns] = Cq[t]
+                        ns += 1
+                _set_data_row(A, B, 0, P, Cq[k], z)
+                v = min(nsame, npar - nsame) + _level3_fast(
+                    P,
+                    z,
+                    V,
+                    Va,
+                    sub[:ns].copy(),
+                    ns,
+                    1,
+                    Cq[k],
+                    A,
+                    B,
+                    cf_3,
+                    cd_3,
+                    perms,
+                    psigns,
+                    bc,
+                    W,
+                    Wa,
+                    wk,
+                )
+                if v < f:
+                    f = v
+        out[q] = neq + f
+    return out
