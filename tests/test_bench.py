@@ -150,18 +150,50 @@ def test_depths_in_the_result_are_the_exact_depths(tiny_result):
 
 
 def test_registry_refusal_is_a_recorded_skip():
+    import dataclasses
+
+    capped = dataclasses.replace(_fake("fake-capped"), max_n=8)
     spec = BenchSpec(
-        algorithms=("exact2d",),
+        algorithms=("fake-capped",),
         dims=(2,),
-        ns=(5, 201),
+        ns=(5, 9),
         distributions=("gaussian",),
         repeats=1,
         crosscheck=(),
         baseline=(),
     )
-    res = run_bench(spec, progress=False)
-    big = next(c for c in res["cells"] if c["n"] == 201)
-    assert big["status"] == "skipped" and "n <= 200" in big["skip_reason"]
+    res = run_bench(spec, progress=False, extra_algorithms={"fake-capped": capped})
+    small, big = res["cells"]
+    assert small["status"] == "ok"
+    assert big["status"] == "skipped" and "n <= 8" in big["skip_reason"]
+
+
+def test_call_timeout_is_recorded_and_skips_larger_n():
+    import dataclasses
+    import time as _time
+
+    def slow(points, rng):
+        t0 = _time.perf_counter()
+        while _time.perf_counter() - t0 < 5.0:  # interrupted by the 0.2 s call_timeout
+            pass
+        return points[0].copy(), {}
+
+    alg = dataclasses.replace(_fake("fake-slow"), compute=slow)
+    spec = BenchSpec(
+        algorithms=("fake-slow",),
+        dims=(2,),
+        ns=(5, 9),
+        distributions=("gaussian",),
+        repeats=2,
+        crosscheck=(),
+        baseline=(),
+        call_timeout=0.2,
+        warmup_timeout=0.2,
+    )
+    res = run_bench(spec, progress=False, extra_algorithms={"fake-slow": alg})
+    first, second = res["cells"]
+    assert first["status"] == "skipped" and first["timeouts"] == 1
+    assert second["status"] == "skipped" and "timeout" in second["skip_reason"]
 
 
 def test_depth_skipped_for_d6_with_reason():

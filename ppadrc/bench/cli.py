@@ -71,7 +71,7 @@ def spec_from_args(args: argparse.Namespace):
     dists = _split(args.distributions, "distributions")
     if dists is not None:
         kw["distributions"] = dists
-    for name in ("repeats", "seed", "max_call_seconds", "alpha"):
+    for name in ("repeats", "seed", "max_call_seconds", "call_timeout", "alpha"):
         v = getattr(args, name)
         if v is not None:
             kw[name] = v
@@ -159,16 +159,14 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="registry names, space- or comma-separated (default: all)",
     )
     s.add_argument("--d", nargs="+", default=None, help="dimensions (default: 2 3 4 6)")
-    s.add_argument(
-        "--n", nargs="+", default=None, help="set sizes (default: 5 10 30 100 300 1000 3000 10000)"
-    )
+    s.add_argument("--n", nargs="+", default=None, help="set sizes (default: 10 100 1000 10000)")
     s.add_argument(
         "--distributions",
         nargs="+",
         default=None,
         help=f"from {', '.join(DISTRIBUTIONS)} (default: all)",
     )
-    s.add_argument("--repeats", type=int, default=None, help="timed calls per cell (default 5)")
+    s.add_argument("--repeats", type=int, default=None, help="timed calls per cell (default 3)")
     s.add_argument("--seed", type=int, default=None, help="master seed (default 0)")
     s.add_argument(
         "--alpha",
@@ -180,7 +178,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "--max-call-seconds",
         type=float,
         default=None,
-        help="skip larger n once a call took longer (default 2)",
+        help="skip larger n once a call took longer (default 1)",
+    )
+    s.add_argument(
+        "--call-timeout",
+        type=float,
+        default=None,
+        help="interrupt a call running longer, record a timeout (default 20)",
     )
     s.add_argument("--no-crosscheck", action="store_true", help="skip the data-depth ratios")
     s.add_argument("--no-baseline", action="store_true", help="skip the LP baseline ratio")

@@ -7,8 +7,9 @@ For each cell (n ascending within (algorithm, d, distribution)):
    smaller n of the same (algorithm, d, distribution) already took > ``max_call_seconds``;
 2. one warm-up call on its own set (numba compilation, caches), timed and reported separately;
 3. ``repeats`` timed calls (``time.perf_counter``), each on its own set with its own seed,
-   stopped early (and said so) once they used repeats * max_call_seconds; a call raising
-   ``DegenerateInputError`` is counted as a declared refusal and not timed;
+   stopped early (and said so) once they used repeats * max_call_seconds or one ran past
+   ``call_timeout`` (interrupted, recorded as a timeout); a call raising
+   ``DegenerateInputError`` is counted as a declared refusal and not in the time statistics;
 4. the exact depth of every returned point (unless ``depth_skip_reason``), min / median as
    fractions of n beside g(n, d)/n (with its probability) and ceil(n/(d+1))/n;
 5. batched throughput where the algorithm has ``compute_batch``;
@@ -32,7 +33,7 @@ from .cases import WARMUP, algorithm_seed, make_batch, make_points
 from .depth_eval import depth_skip_reason, depth_summary, exact_depths
 from .guarantee import check_cell, report_filename, report_for
 from .spec import BenchSpec, validate
-from .timing import summarize_times, timed
+from .timing import CallTimeout, summarize_times, timed, timed_limited
 
 SCHEMA = "ppadrc.bench/v1"
 
@@ -77,8 +78,8 @@ def _batch(alg: Any, spec: BenchSpec, dist: str, n: int, d: int, per_call: float
     if alg.compute_batch is None:
         return {"status": "skipped", "reason": "no compute_batch"}, []
     size = min(spec.batch_size, spec.batch_max_points // n)
-    if per_call:  # keep the batch within about repeats * max_call_seconds of per-call time
-        size = min(size, int(spec.repeats * spec.max_call_seconds / per_call))
+    if per_call:  # keep the batch within about batch_seconds of per-call time
+        size = min(size, int(spec.batch_seconds / per_call))
     if size < 2:
         return {"status": "skipped", "reason": "batch budget allows < 2 sets"}, []
     sets = make_batch(dist, n, d, spec.seed, size)
@@ -89,11 +90,14 @@ def _batch(alg: Any, spec: BenchSpec, dist: str, n: int, d: int, per_call: float
             return centerpoint_batch(b, alg.name, rng=spec.seed)
         return alg.compute_batch(b, np.random.default_rng(spec.seed))
 
+    limit = spec.call_timeout + 2 * spec.batch_seconds
     try:
-        _, t_warm = timed(lambda: call(sets[:2]))
-        (_, deps), t = timed(lambda: call(sets))
+        _, t_warm = timed_limited(lambda: call(sets[:2]), spec.warmup_timeout)
+        (_, deps), t = timed_limited(lambda: call(sets), limit)
     except (ParameterError, DegenerateInputError) as exc:
         return {"status": "skipped", "reason": f"{type(exc).__name__}: {exc}"[:300]}, []
+    except CallTimeout:
+        return {"status": "skipped", "reason": f"batch call exceeded {limit} s"}, []
     out = {
         "status": "ok",
         "sets": size,
@@ -114,31 +118,51 @@ def run_cell(
     g = int(alg.guarantee(n, d))
     cell.update(guarantee=g, guarantee_probability=alg.probability)
     call = _caller(alg)
+    cell["slowest_call_s"] = 0.0
     try:
         warm = make_points(dist, n, d, spec.seed, WARMUP)
-        _, cell["warmup_s"] = timed(lambda: call(warm, 0))
+        _, cell["warmup_s"] = timed_limited(lambda: call(warm, 0), spec.warmup_timeout)
     except ParameterError as exc:
         cell.update(status="skipped", skip_reason=f"algorithm refused: {exc}"[:300])
         return cell, None, []
     except DegenerateInputError:
         cell["warmup_s"] = None  # declared refusal on the warm-up set; the repeats still run
+    except CallTimeout:
+        cell.update(
+            status="skipped",
+            skip_reason=f"warm-up call exceeded warmup_timeout={spec.warmup_timeout} s",
+            timeouts=1,
+            slowest_call_s=spec.warmup_timeout,
+        )
+        return cell, None, []
     times, sets, seeds, centres = [], [], [], []
     degenerate: list[str] = []
     budget = spec.repeats * spec.max_call_seconds
+    spent = 0.0
     for r in range(spec.repeats):
         pts = make_points(dist, n, d, spec.seed, r)
         seed = algorithm_seed(spec.seed, alg.name, dist, d, n, r)
+        t0 = time.perf_counter()
         try:
-            p, t = timed(lambda pts=pts, seed=seed: call(pts, seed))
+            p, t = timed_limited(lambda pts=pts, seed=seed: call(pts, seed), spec.call_timeout)
         except DegenerateInputError as exc:
             degenerate.append(str(exc)[:200])
-            continue
-        times.append(t)
-        sets.append(pts)
-        seeds.append(seed)
-        centres.append(p)
-        if sum(times) > budget and r + 1 < spec.repeats:
-            cell["stopped_early"] = f"after {r + 1} repeats: {sum(times):.3g} s > {budget:.3g} s"
+            t = time.perf_counter() - t0
+            p = None
+        except CallTimeout:
+            cell["timeouts"] = 1
+            cell["slowest_call_s"] = spec.call_timeout
+            cell["stopped_early"] = f"repeat {r} exceeded call_timeout={spec.call_timeout} s"
+            break
+        spent += t
+        cell["slowest_call_s"] = max(cell["slowest_call_s"], t)
+        if p is not None:
+            times.append(t)
+            sets.append(pts)
+            seeds.append(seed)
+            centres.append(p)
+        if spent > budget and r + 1 < spec.repeats:
+            cell["stopped_early"] = f"after {r + 1} repeats: {spent:.3g} s > {budget:.3g} s"
             break
     cell.update(status="ok", time=summarize_times(times), degenerate=len(degenerate))
     if degenerate:
@@ -212,14 +236,17 @@ def run_bench(
             )
             bar.update()
             continue
+        t_cell = time.perf_counter()
         cell, worst, depths = run_cell(alg, spec, d, n, dist)
+        # everything of the cell: warm-up, repeats, depth evaluation, batch
+        cell["cell_s"] = time.perf_counter() - t_cell
         cells.append(cell)
         checks.append((alg, cell, worst, depths))
-        med = cell.get("time", {}).get("median_s")
-        if med is not None and med > spec.max_call_seconds:
+        slowest = cell.get("slowest_call_s", 0.0)
+        if slowest > spec.max_call_seconds:
             too_slow[(name, d, dist)] = (
-                f"n={n} already took {med:.3g} s per call > max_call_seconds="
-                f"{spec.max_call_seconds}"
+                f"a call at n={n} already took {slowest:.3g} s > max_call_seconds="
+                f"{spec.max_call_seconds}" + (" (timeout)" if cell.get("timeouts") else "")
             )
         bar.update()
     # guarantee checks: Bonferroni over the randomized cells whose depths were evaluated

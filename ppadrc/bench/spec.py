@@ -13,9 +13,15 @@ Limits that keep a run bounded are data too, and each is reported when it skips 
   their depth is recorded as skipped, with this reason.
 * ``max_call_seconds``: once one call of an algorithm took longer than this at some n, the
   larger n of the same (algorithm, d, distribution) are skipped (recorded, with the time that
-  caused it). This is the only timing-dependent decision of a run and it only drops cells.
-* ``batch_size`` / ``batch_max_points``: sets per batched call (``centerpoint_batch``), capped so
-  that batch_size * n <= batch_max_points.
+  caused it); the timed repeats of a cell stop once they used repeats * max_call_seconds.
+* ``call_timeout``: a call still running after this many seconds is interrupted (SIGALRM, main
+  thread only) and recorded as a timeout (the warm-up call, which may compile numba kernels,
+  gets ``warmup_timeout``); larger n of the same (algorithm, d, distribution) are skipped.
+* ``batch_size`` / ``batch_max_points`` / ``batch_seconds``: sets per batched call
+  (``centerpoint_batch``), capped so that batch_size * n <= batch_max_points and the batch's
+  estimated time (per-call median times sets) stays within batch_seconds.
+
+These timing-dependent decisions only drop work, and every drop is recorded in the result.
 """
 
 from __future__ import annotations
@@ -54,14 +60,17 @@ class BenchSpec:
 
     algorithms: tuple[str, ...] | None = None
     dims: tuple[int, ...] = (2, 3, 4, 6)
-    ns: tuple[int, ...] = (5, 10, 30, 100, 300, 1000, 3000, 10000)
+    ns: tuple[int, ...] = (10, 100, 1000, 10000)
     distributions: tuple[str, ...] = DISTRIBUTIONS
-    repeats: int = 5
+    repeats: int = 3
     seed: int = 0
     alpha: float = 0.01
-    max_call_seconds: float = 2.0
+    max_call_seconds: float = 1.0
+    call_timeout: float = 20.0
+    warmup_timeout: float = 180.0
     batch_size: int = 200
     batch_max_points: int = 20_000
+    batch_seconds: float = 1.0
     depth_max_n: dict[int, int] = field(default_factory=lambda: dict(DEFAULT_DEPTH_MAX_N))
     #: (d, n, queries) rows of the exact-depth comparison with data-depth
     crosscheck: tuple[tuple[int, int, int], ...] = ((2, 1000, 200), (3, 1000, 20), (4, 200, 5))
@@ -177,8 +186,10 @@ def validate(spec: BenchSpec, extra: dict[str, Any] | None = None) -> BenchSpec:
         raise ParameterError("seed", f"must be a non-negative integer; got {spec.seed!r}")
     if not isinstance(spec.alpha, int | float) or not 0.0 < float(spec.alpha) < 1.0:
         raise ParameterError("alpha", f"must lie in (0, 1); got {spec.alpha!r}")
-    if not isinstance(spec.max_call_seconds, int | float) or not spec.max_call_seconds > 0:
-        raise ParameterError("max_call_seconds", f"must be > 0; got {spec.max_call_seconds!r}")
+    for name in ("max_call_seconds", "call_timeout", "warmup_timeout", "batch_seconds"):
+        v = getattr(spec, name)
+        if isinstance(v, bool) or not isinstance(v, int | float) or not v > 0:
+            raise ParameterError(name, f"must be > 0; got {v!r}")
     bmp = spec.batch_max_points
     if isinstance(bmp, bool) or not isinstance(bmp, int) or bmp < 1:
         raise ParameterError("batch_max_points", f"must be an integer >= 1; got {bmp!r}")
