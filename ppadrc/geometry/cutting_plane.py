@@ -31,10 +31,10 @@ Algorithm (``cutting_plane_centerpoint``), with g = ceil(n/(d+1)):
    of the depth recursion contains such a line); in d = 4 two levels of projections over a
    sample of the v_j. Every direction found is turned into its cut C_u, added when it is
    violated at z. The candidate's *exact* Tukey depth is computed with
-   ``ppadrc.geometry.depth.halfspace_depth`` (exact predicates) in the input coordinates: in
-   d <= 3 before the oracle runs (the exact depth is the cheaper of the two there), in d = 4 when
-   the oracle finds no violated cut. When the oracle finds nothing although the exact depth is
-   below g, it runs once more with 4x the sampled rows.
+   ``ppadrc.geometry.depth.halfspace_depth`` (exact predicates) in the input coordinates: for
+   the first centre in d <= 3 before any oracle call (it usually passes), otherwise when the
+   oracle finds no violated cut. When the oracle finds nothing although the exact depth is below
+   g, it runs with 8x (d = 3) the sampled rows from then on.
 4. The returned point has exact depth >= g, always computed and reported; the oracle and the LP
    are heuristics that only decide which point is tried. If the exact depth is below g after the
    oracle found nothing (a region thinner than the LP's resolution, a region holding no float64
@@ -43,7 +43,7 @@ Algorithm (``cutting_plane_centerpoint``), with g = ceil(n/(d+1)):
 
 The returned point is a centerpoint (depth >= g), not the Tukey median: the method does not
 search the deepest level. Cost per iteration: O(m n) for m new cuts, one LP with the cuts so far,
-the oracle (d = 2: O(n log n); d = 3: O(s n log n) for s <= 400 projected rows, 1,600 when
+the oracle (d = 2: O(n log n); d = 3: O(s n log n) for s <= 128 projected rows, 1,024 when
 searching harder; d = 4: O(s1 s2 n log n) with s1 = 24, s2 = 200) and an exact depth per
 verified candidate (d = 2: O(n log n); d = 3: O(n^2 log n); d = 4: O(n^3 log n)). Memory:
 O(n) plus work blocks of at most 4e6 floats (cuts, oracle projections).
@@ -62,7 +62,7 @@ from .depth import halfspace_depth
 
 _EPS = 2.0**-52
 _MAX_ITER = 400
-_ROWS_3D = 400  # projected rows of the 3-D oracle (a sample when n is larger; 4x if intense)
+_ROWS_3D = 128  # projected rows of the 3-D oracle (a sample when n is larger; 8x if intense)
 _ROWS_4D = (24, 200)  # (outer, inner) projected rows of the 4-D oracle
 _WORK = 4_000_000  # floats per work block (cuts, oracle projections)
 _CUTS_PER_CALL = 24  # most violated cuts added per oracle call
@@ -254,7 +254,7 @@ def _oracle_dirs(V: np.ndarray, rng: np.random.Generator, intense: bool) -> np.n
         return U
     out = []
     if d == 3:
-        s = min(nzr.size, _ROWS_3D * (4 if intense else 1))
+        s = min(nzr.size, _ROWS_3D * (8 if intense else 1))
         rows = nzr if s == nzr.size else rng.choice(nzr, s, replace=False)
         bases = _perp_bases(V[rows])  # (s, 3, 2)
         chunk = max(1, _WORK // max(n, 1))
@@ -369,10 +369,10 @@ class _Solver:
                     if sol2 is not None:
                         z, t = sol2
                         margin = t * float(np.linalg.svd(W, compute_uv=False)[-1])
-            # d <= 3: the exact depth (O(n log n), O(n^2 log n)) is cheaper than the oracle, so
-            # every centre is verified first; d = 4: the oracle screens centres first
+            # d <= 3: the first centre is verified exactly before any oracle call (it usually
+            # passes); later centres, and every centre in d = 4, are screened by the oracle
             verified = False
-            if self.d <= 3:
+            if self.d <= 3 and self.n_exact == 0:
                 verified = True
                 if self.try_points(self.to_x(z)[None], "lp-centre") >= self.k:
                     break
