@@ -62,6 +62,8 @@ from .registry import CenterpointAlgorithm, register
 __all__ = [
     "DELTA",
     "MAX_LEAVES",
+    "MULTISCALE_BITS",
+    "is_multiscale",
     "iterated_radon",
     "radon_failure_bound",
     "radon_guarantee",
@@ -607,9 +609,43 @@ def _tree_root(pts: np.ndarray, height: int, seed: int, track: bool):
     return iterated_radon(pts, height, gen, track=track)
 
 
+MULTISCALE_BITS = 60
+"""Inputs whose distances to the coordinate-wise median span more than 2**MULTISCALE_BITS
+(binary exponents of the non-zero Chebyshev distances) are *multi-scale*: rounding in the Radon
+points, relative to the largest coordinates, can swamp the structure of the small clusters, so
+the analysis for exact Radon points does not carry over (measured: 3-D, n = 40, coordinates at
+2**-600, 1 and 2**400: 6-12 % of the runs below g = 2). The registry entry verifies the exact
+depth of the returned point on such input and raises DegenerateInputError below g."""
+
+
+def is_multiscale(p: np.ndarray) -> bool:
+    """True when the non-zero distances ||p_i - median||_inf span more than 2**MULTISCALE_BITS."""
+    c = np.median(p, axis=0)
+    with np.errstate(over="ignore", invalid="ignore"):
+        r = np.abs(p - c).max(axis=1)
+    r = r[(r > 0) & np.isfinite(r)]
+    if r.size == 0:
+        return False
+    _, e = np.frexp(r)
+    return bool(e.max() - e.min() > MULTISCALE_BITS)
+
+
 def _compute(points: np.ndarray, rng: np.random.Generator) -> tuple[np.ndarray, dict[str, Any]]:
     p = as_points(points)
-    return _compute_seeded(p, int(rng.integers(0, 2**63 - 1)))
+    point, cert = _compute_seeded(p, int(rng.integers(0, 2**63 - 1)))
+    if is_multiscale(p):
+        from .depth import halfspace_depth
+
+        dep = int(halfspace_depth(p, point[None, :])[0])
+        cert["multiscale_verified_depth"] = dep
+        if dep < cert["guarantee"]:
+            raise DegenerateInputError(
+                f"radon: the points span more than 2**{MULTISCALE_BITS} in scale (multi-scale "
+                f"input); the rounded iterated Radon point has exact depth {dep} < guarantee "
+                f"{cert['guarantee']}, so it is not returned. Use 'exact' or 'tverberg' "
+                "(exactly verified)."
+            )
+    return point, cert
 
 
 def _compute_seeded(p: np.ndarray, seed: int) -> tuple[np.ndarray, dict[str, Any]]:
@@ -705,7 +741,10 @@ def _guarantee_text() -> str:
         "log_{d+2}(2n) giving g >= floor(n/(d+1)^2), at most 2^20 leaves); about n/(d+1)^2 "
         "(e.g. n=1000: d=2 -> 130, d=3 -> 70, d=4 -> 43). The paper proves Omega(n/d^2) w.h.p. "
         "with unspecified constants; this explicit bound follows its argument (module docstring). "
-        "g >= 1 always holds deterministically."
+        "g >= 1 always holds deterministically. Degenerate up to rounding (numerical rank < d "
+        "but exactly full-dimensional): DegenerateInputError unless g = 1. Multi-scale input "
+        f"(distances to the median spanning > 2^{MULTISCALE_BITS}): the exact depth is verified "
+        "and DegenerateInputError is raised below g."
     )
 
 

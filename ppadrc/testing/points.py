@@ -144,3 +144,65 @@ def queries_for(draw, points: np.ndarray, k_max: int = 4):
     qs.append(mean + off * span)
     k = draw(st.integers(1, min(k_max, len(qs))))
     return np.array(qs[:k])
+
+
+# ----------------------------------------------------------------------------------------------
+# seeded numpy families for statistical checks (fixed instances, many algorithm runs each)
+# ----------------------------------------------------------------------------------------------
+
+#: the classes of ``input_classes``; "up to rounding" classes are exactly full-dimensional
+INPUT_CLASSES = (
+    "gaussian",
+    "moment_curve",
+    "heavy_duplicates",
+    "clusters_far_apart",
+    "collinear_exact",
+    "collinear_up_to_rounding",
+    "coplanar_exact",
+    "coplanar_up_to_rounding",
+    "mixed_magnitude",
+)
+
+
+def input_classes(n: int, d: int, rng: np.random.Generator) -> dict[str, np.ndarray]:
+    """One (n, d) instance of every class of ``INPUT_CLASSES`` (the coplanar ones need d >= 3;
+    for d = 2 they are omitted), drawn from ``rng``:
+
+    - ``gaussian``: standard normal;
+    - ``moment_curve``: (t, t^2, ..., t^d), t uniform in [-1, 1];
+    - ``heavy_duplicates``: n draws with replacement from max(2, n // 10) Gaussian points;
+    - ``clusters_far_apart``: d + 1 clusters at the vertices of a simplex of side 1e6, spread
+      1e-6 (depth regions tiny compared with the set);
+    - ``collinear_exact``: integer multiples of an integer direction (exactly on a line);
+    - ``collinear_up_to_rounding``: o + t v with a non-dyadic direction v, computed in float64
+      (on a line only up to rounding: exactly full-dimensional and very thin);
+    - ``coplanar_exact``: integer points with x_d = 2 - sum of the others (d >= 3);
+    - ``coplanar_up_to_rounding``: Gaussian in a plane spanned by non-dyadic vectors (d >= 3);
+    - ``mixed_magnitude``: Gaussian points scaled per point by 2**-600, 1 or 2**400.
+    """
+    out: dict[str, np.ndarray] = {}
+    out["gaussian"] = rng.normal(size=(n, d))
+    t = rng.uniform(-1.0, 1.0, n)
+    out["moment_curve"] = np.stack([t ** (j + 1) for j in range(d)], axis=1)
+    base = rng.normal(size=(max(2, n // 10), d))
+    out["heavy_duplicates"] = base[rng.integers(0, base.shape[0], n)]
+    verts = np.vstack([np.zeros(d), np.eye(d)]) * 1e6
+    out["clusters_far_apart"] = verts[rng.integers(0, d + 1, n)] + 1e-6 * rng.normal(size=(n, d))
+    v = rng.integers(1, 4, d).astype(float)
+    out["collinear_exact"] = np.outer(rng.integers(-20, 21, n).astype(float), v)
+    vr = rng.normal(size=d) / 3.0
+    o = rng.normal(size=d) / 7.0
+    out["collinear_up_to_rounding"] = o[None, :] + rng.uniform(-1, 1, n)[:, None] * vr[None, :]
+    if d >= 3:
+        x = rng.integers(-3, 4, size=(n, d)).astype(float)
+        x[:, -1] = 2.0 - x[:, :-1].sum(axis=1)
+        out["coplanar_exact"] = x
+        span = rng.normal(size=(2, d)) / 3.0
+        c = rng.normal(size=(n, 2)) @ span + rng.normal(size=d) / 7.0
+        if d > 3:  # a 2-flat is coplanar in every d; keep the class "a hyperplane up to rounding"
+            extra = rng.normal(size=(n, d - 3)) @ (rng.normal(size=(d - 3, d)) / 5.0)
+            c = c + extra
+        out["coplanar_up_to_rounding"] = c
+    mags = np.ldexp(1.0, rng.choice(np.array([-600, 0, 400]), n))
+    out["mixed_magnitude"] = rng.normal(size=(n, d)) * mags[:, None]
+    return {k: np.ascontiguousarray(out[k], dtype=np.float64) for k in INPUT_CLASSES if k in out}
