@@ -109,6 +109,110 @@ def constraints(X: list[list[int]], k: int) -> list[tuple[list[int], int]] | Non
     return list(out.values())
 
 
+def _solve(cons, T, d: int) -> tuple[int, list[int]] | None:
+    """(D0 > 0, num) with num / D0 the exact solution of n_i . x = beta_i (i in T), or None
+    when the normals are dependent. d = 3 through the adjugate: det = n_0 . (n_1 x n_2) and
+    det * x = b_0 (n_1 x n_2) + b_1 (n_2 x n_0) + b_2 (n_0 x n_1) (the column-replaced
+    determinants of Cramer's rule)."""
+    b = [cons[i][1] for i in T]
+    if d == 3:
+        n0, n1, n2 = (cons[i][0] for i in T)
+        c12 = _cross_int(n1, n2)
+        D0 = n0[0] * c12[0] + n0[1] * c12[1] + n0[2] * c12[2]
+        if D0 == 0:
+            return None
+        c20 = _cross_int(n2, n0)
+        c01 = _cross_int(n0, n1)
+        num = [b[0] * c12[j] + b[1] * c20[j] + b[2] * c01[j] for j in range(3)]
+    else:
+        N = [cons[i][0] for i in T]
+        D0 = _det(N)
+        if D0 == 0:
+            return None
+        num = []
+        for j in range(d):
+            Mj = [row[:j] + [bb] + row[j + 1 :] for row, bb in zip(N, b)]
+            num.append(_det(Mj))
+    if D0 < 0:
+        return -D0, [-v for v in num]
+    return D0, num
+
+
+def _cross_int(a, b):
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+
+class _FloatCons:
+    """Float copies of integer constraints (d = 3) for a rigorous pre-filter of candidate
+    vertices: a system is dropped only when its float evaluation proves that the vertex
+    violates some constraint (n . num - beta D0 < 0 with D0 > 0 beyond the error bound), so the
+    exact search sees every system that could be a vertex of D_k, in the same order.
+
+    Error bound: every quantity is a polynomial of degree <= 4 in the constraint entries, each
+    evaluated with at most 12 roundings along any path (entry conversion, products, sums), so
+    its float value errs by at most gamma_12 < 13 eps times the same expression over absolute
+    values (computed alongside); the filter uses 32 eps. Entries are integers (no underflow);
+    anything non-finite (overflow) keeps the system for the exact test. The float copies are
+    translated to an integer origin o near the hint (beta - n . o, exact in integers): the
+    tested quantity D0 (n . x - beta) is translation-invariant, and without the shift it would
+    cancel catastrophically for clustered sets."""
+
+    _C = 32.0 * 2.0**-53
+    _CHUNK = 2048
+
+    def __init__(self, cons, origin):
+        try:
+            self.N = np.array([[float(a) for a in n] for n, _ in cons], dtype=np.float64)
+            self.b = np.array(
+                [float(beta - sum(a * o for a, o in zip(n, origin))) for n, beta in cons],
+                dtype=np.float64,
+            )
+        except OverflowError:
+            self.N = None
+            return
+        self.Na = np.abs(self.N)
+        self.ba = np.abs(self.b)
+
+    def maybe_inside(self, systems) -> np.ndarray | None:
+        if self.N is None or not systems:
+            return None
+        T = np.array(systems, dtype=np.int64).reshape(-1, 3)
+        keep = np.ones(T.shape[0], dtype=bool)
+        C = self._C
+        with np.errstate(all="ignore"):
+            for lo in range(0, T.shape[0], self._CHUNK):
+                t = T[lo : lo + self._CHUNK]
+                n0, n1, n2 = self.N[t[:, 0]], self.N[t[:, 1]], self.N[t[:, 2]]
+                a0, a1, a2 = self.Na[t[:, 0]], self.Na[t[:, 1]], self.Na[t[:, 2]]
+                b0, b1, b2 = self.b[t[:, 0]], self.b[t[:, 1]], self.b[t[:, 2]]
+                e0, e1, e2 = self.ba[t[:, 0]], self.ba[t[:, 1]], self.ba[t[:, 2]]
+                c12, c20, c01 = np.cross(n1, n2), np.cross(n2, n0), np.cross(n0, n1)
+                q12, q20, q01 = _abs_cross(a1, a2), _abs_cross(a2, a0), _abs_cross(a0, a1)
+                D0 = np.einsum("ij,ij->i", n0, c12)
+                D0a = np.einsum("ij,ij->i", a0, q12)
+                num = b0[:, None] * c12 + b1[:, None] * c20 + b2[:, None] * c01
+                numa = e0[:, None] * q12 + e1[:, None] * q20 + e2[:, None] * q01
+                sg = np.sign(D0)
+                sure = np.abs(D0) > C * D0a
+                G = (num @ self.N.T - D0[:, None] * self.b[None, :]) * sg[:, None]
+                Ga = numa @ self.Na.T + D0a[:, None] * self.ba[None, :]
+                viol = np.any(G < -C * Ga, axis=1) & sure & np.isfinite(Ga).all(axis=1)
+                keep[lo : lo + self._CHUNK] = ~viol
+        return keep
+
+
+def _abs_cross(a, b):
+    """|a_1 b_2| + |a_2 b_1| etc. (a, b >= 0 entrywise): the absolute-value cross product."""
+    return np.stack(
+        [
+            a[:, 1] * b[:, 2] + a[:, 2] * b[:, 1],
+            a[:, 2] * b[:, 0] + a[:, 0] * b[:, 2],
+            a[:, 0] * b[:, 1] + a[:, 1] * b[:, 0],
+        ],
+        axis=1,
+    )
+
+
 def region_vertex(P: np.ndarray, k: int, hint: np.ndarray) -> list[Fraction] | None:
     """An exact vertex of D_k (coordinates as Fractions, in the units of P) nearest to ``hint``
     among the candidates tried, or None (module docstring)."""
@@ -129,7 +233,13 @@ def region_vertex(P: np.ndarray, k: int, hint: np.ndarray) -> list[Fraction] | N
     tried: set[tuple[int, ...]] = set()
     best: tuple[Fraction, list[Fraction]] | None = None
     budget = MAX_SYSTEMS
+    # membership checks run over ``check``, a permutation of the constraints kept in
+    # move-to-front order (the constraint that rejected the last candidate is tried first):
+    # the verdict of all(...) does not depend on the order, only its cost does
+    check = list(cons)
+    flt = _FloatCons(cons, [math.floor(h) for h in H]) if d == 3 else None
     for pool in (order[: _NEAREST[d]], order):
+        systems = []
         for T in itertools.combinations(pool, d):
             key = tuple(sorted(T))
             if key in tried:
@@ -138,20 +248,26 @@ def region_vertex(P: np.ndarray, k: int, hint: np.ndarray) -> list[Fraction] | N
             budget -= 1
             if budget < 0:
                 break
-            N = [cons[i][0] for i in T]
-            D0 = _det(N)
-            if D0 == 0:
+            systems.append(T)
+        # float pre-filter (d = 3): systems whose vertex provably violates a constraint, or
+        # whose normals are provably dependent... only "provably outside" ones are dropped
+        keep = flt.maybe_inside(systems) if flt is not None else None
+        for t, T in enumerate(systems):
+            if keep is not None and not keep[t]:
                 continue
-            b = [cons[i][1] for i in T]
-            num = []
-            for j in range(d):
-                Mj = [row[:j] + [bb] + row[j + 1 :] for row, bb in zip(N, b)]
-                num.append(_det(Mj))
-            if D0 < 0:
-                D0 = -D0
-                num = [-v for v in num]
+            sol = _solve(cons, T, d)
+            if sol is None:
+                continue
+            D0, num = sol
             # exact membership: n . (num / D0) >= beta  <=>  n . num >= beta * D0
-            if all(sum(a * v for a, v in zip(n, num)) >= beta * D0 for n, beta in cons):
+            inside = True
+            for pos, (n, beta) in enumerate(check):
+                if sum(a * v for a, v in zip(n, num)) < beta * D0:
+                    inside = False
+                    if pos:
+                        check.insert(0, check.pop(pos))
+                    break
+            if inside:
                 v = [Fraction(x, D0 << shift) for x in num]
                 dd = sum((vc - Fraction(h) / (1 << shift)) ** 2 for vc, h in zip(v, H))
                 if best is None or dd < best[0]:

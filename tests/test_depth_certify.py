@@ -1,0 +1,122 @@
+"""The rational vertex certificate (``_certify.region_vertex``) with its float pre-filter gives
+exactly the vertex of the plain exact search (the pre-filter drops only systems whose vertex
+provably violates a constraint; the search order, the budget and the tie rule are unchanged).
+
+``_plain_region_vertex`` below is the exact search without any filter (the implementation
+before the filter), kept here as the reference."""
+
+import itertools
+from fractions import Fraction
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from conftest import scaled
+from ppadrc.geometry import _certify
+from ppadrc.geometry._certify import _det, _to_ints, constraints, region_vertex, rounded_vertex
+
+
+def _plain_region_vertex(P, k, hint):
+    m, d = P.shape
+    if d not in (2, 3) or m < d + 1:
+        return None
+    X, H, shift = _to_ints(np.asarray(P, dtype=np.float64), np.asarray(hint, dtype=np.float64))
+    cons = constraints(X, k)
+    if not cons:
+        return None
+
+    def dist(c):
+        n, beta = c
+        r = sum(a * h for a, h in zip(n, H)) - beta
+        return float(Fraction(r) ** 2 / (sum(a * a for a in n) << (2 * shift)))
+
+    order = sorted(range(len(cons)), key=lambda i: dist(cons[i]))
+    tried = set()
+    best = None
+    budget = _certify.MAX_SYSTEMS
+    for pool in (order[: _certify._NEAREST[d]], order):
+        for T in itertools.combinations(pool, d):
+            key = tuple(sorted(T))
+            if key in tried:
+                continue
+            tried.add(key)
+            budget -= 1
+            if budget < 0:
+                break
+            N = [cons[i][0] for i in T]
+            D0 = _det(N)
+            if D0 == 0:
+                continue
+            b = [cons[i][1] for i in T]
+            num = []
+            for j in range(d):
+                Mj = [row[:j] + [bb] + row[j + 1 :] for row, bb in zip(N, b)]
+                num.append(_det(Mj))
+            if D0 < 0:
+                D0 = -D0
+                num = [-v for v in num]
+            if all(sum(a * v for a, v in zip(n, num)) >= beta * D0 for n, beta in cons):
+                v = [Fraction(x, D0 << shift) for x in num]
+                dd = sum((vc - Fraction(h) / (1 << shift)) ** 2 for vc, h in zip(v, H))
+                if best is None or dd < best[0]:
+                    best = (dd, v)
+        if best is not None or budget < 0:
+            break
+    return None if best is None else best[1]
+
+
+def _cluster(base, n_near, offsets_ulps, outliers):
+    """n_near copies of ``base`` moved by a few ulps each, plus outliers (the sets that reach
+    the rational certificate in the paper-3d dynamics: a collapsed cluster and a faulty point)."""
+    base = np.asarray(base, dtype=np.float64)
+    rows = []
+    for t in range(n_near):
+        r = base.copy()
+        for c in range(base.size):
+            for _ in range(offsets_ulps[(t * base.size + c) % len(offsets_ulps)]):
+                r[c] = np.nextafter(r[c], np.inf)
+        rows.append(r)
+    return np.vstack([np.array(rows), np.asarray(outliers, dtype=np.float64)])
+
+
+ulps = st.lists(st.integers(0, 3), min_size=1, max_size=6)
+coord = st.floats(-1.0, 1.0, allow_nan=False, allow_subnormal=False)
+
+
+@settings(max_examples=scaled(30))
+@given(
+    base=st.lists(coord, min_size=3, max_size=3),
+    n_near=st.integers(5, 9),
+    offs=ulps,
+    outliers=st.lists(st.lists(coord, min_size=3, max_size=3), min_size=1, max_size=2),
+)
+def test_filtered_vertex_equals_plain_search_on_collapsed_clusters(base, n_near, offs, outliers):
+    P = _cluster(base, n_near, offs, outliers)
+    k = (P.shape[0] + 3) // 4
+    hint = P[:n_near].mean(axis=0)
+    assert region_vertex(P, k, hint) == _plain_region_vertex(P, k, hint)
+
+
+@settings(max_examples=scaled(30))
+@given(
+    pts=st.lists(st.lists(st.integers(-3, 3), min_size=3, max_size=3), min_size=5, max_size=9),
+    hint=st.lists(st.integers(-2, 2), min_size=3, max_size=3),
+)
+def test_filtered_vertex_equals_plain_search_on_integer_sets(pts, hint):
+    P = np.array(pts, dtype=np.float64)
+    k = (P.shape[0] + 3) // 4
+    assert region_vertex(P, k, np.array(hint, float)) == _plain_region_vertex(P, k, hint)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_rounded_vertex_on_gaussian_sets_matches_plain_search(seed):
+    rng = np.random.default_rng(seed)
+    P = rng.normal(size=(8, 3))
+    k = 2
+    v = _plain_region_vertex(P, k, P.mean(axis=0))
+    z = np.full(3, np.nan)
+    b = rounded_vertex(P, k, P.mean(axis=0), z)
+    assert v is not None and b >= 0.0
+    assert list(z) == [float(c) for c in v]
