@@ -955,6 +955,20 @@ def _fill_w(V, Va, C, nc, s, u, kk, W, Wa):
 
 
 @njit(cache=True)
+def _ref_units(A, B, s, P, z, kk, cd, perms, psigns):
+    """(e, sign): the first unit-row combination E' = cd[e] with det[S, v_kk, E'] != 0."""
+    d = P.shape[1]
+    for e in range(cd.shape[0]):
+        _set_data_row(A, B, s, P, kk, z)
+        for tt in range(cd.shape[1]):
+            _set_unit_row(A, B, s + 1 + tt, cd[e, tt])
+        sg = det_sign(A, B, d, perms, psigns)
+        if sg != 0:
+            return e, sg
+    return -1, 0
+
+
+@njit(cache=True)
 def _normalize(Qb, r, d):
     """Scale row r of Qb to unit length (float; pre-sort keys only, so rounding is harmless);
     returns its former length (0.0 leaves the row as it is). Scaled by the largest entry first
@@ -975,7 +989,7 @@ def _normalize(Qb, r, d):
 
 
 @njit(cache=True)
-def _level3_fast(P, z, V, Va, C, nc, s, u, A, B, cf, cd, perms, psigns, bc, W, Wa, wk):
+def _level3_fast(P, z, V, Va, C, nc, s, u, A, B, cf, cd, perms, psigns, bc, W, Wa, wk, cache):
     """F over the 3-D subspace span(S)^⊥, S = {} (d = 3, s = 0) or {v_u} (d = 4, s = 1; rows
     [:1] of A - B hold it); same value as ``_level3``."""
     d = P.shape[1]
@@ -1008,23 +1022,20 @@ def _level3_fast(P, z, V, Va, C, nc, s, u, A, B, cf, cd, perms, psigns, bc, W, W
             for c in range(d):
                 Qb[nq, c] -= t * Qb[j, c]
         vol = vol0 * _normalize(Qb, nq, d)
-        # reference E' (d - s - 1 unit rows) with det[S, v_kk, E'] != 0
+        # reference E' (d - s - 1 unit rows) with det[S, v_kk, E'] != 0: found when a vector
+        # other than v_kk itself is parallel to it (v_kk is parallel and same: no sign needed)
         eref = -1
         sref = 0
-        for e in range(cd.shape[0]):
-            _set_data_row(A, B, s, P, kk, z)
-            for tt in range(cd.shape[1]):
-                _set_unit_row(A, B, s + 1 + tt, cd[e, tt])
-            sg = det_sign(A, B, d, perms, psigns)
-            if sg != 0:
-                eref = e
-                sref = sg
-                break
         nsame = 0
         npar = 0
         ns = 0
         for q in range(nc):
             i = C[q]
+            if q == k:
+                npar += 1
+                nsame += 1
+                done[q] = True
+                continue
             par = True
             for c in range(d):
                 if abs(W[i, c]) > bc * Wa[i, c] + _UFLOW_F:
@@ -1041,6 +1052,8 @@ def _level3_fast(P, z, V, Va, C, nc, s, u, A, B, cf, cd, perms, psigns, bc, W, W
                         break
             if par:
                 npar += 1
+                if eref < 0:
+                    eref, sref = _ref_units(A, B, s, P, z, kk, cd, perms, psigns)
                 _set_data_row(A, B, s, P, i, z)
                 for tt in range(cd.shape[1]):
                     _set_unit_row(A, B, s + 1 + tt, cd[eref, tt])
@@ -1051,9 +1064,19 @@ def _level3_fast(P, z, V, Va, C, nc, s, u, A, B, cf, cd, perms, psigns, bc, W, W
                 sub[ns] = i
                 ns += 1
         _set_data_row(A, B, s, P, kk, z)
-        v = min(nsame, npar - nsame) + _sweep_fast(
-            P, z, V, Va, W, Wa, sub, ns, Qb, nq + 1, vol, A, B, s + 1, perms, psigns, bc, wk
-        )
+        # d = 4: the great circle of span(v_u, v_kk)^⊥ and the vectors off that plane are the
+        # same for (u, kk) and (kk, u), so the circle's value is computed once per pair
+        lo = min(u, kk)
+        hi = max(u, kk)
+        if s == 1 and cache[lo, hi] >= 0:
+            sw = cache[lo, hi]
+        else:
+            sw = _sweep_fast(
+                P, z, V, Va, W, Wa, sub, ns, Qb, nq + 1, vol, A, B, s + 1, perms, psigns, bc, wk
+            )
+            if s == 1:
+                cache[lo, hi] = sw
+        v = min(nsame, npar - nsame) + sw
         if v < best:
             best = v
     return best
@@ -1106,6 +1129,7 @@ def _depth_nd_fast(P, Q, cf_top, cd_top, cf_3, cd_3, perms, psigns, bc):
                 C[nc] = i
                 nc += 1
         if d == 3:
+            cache = np.empty((1, 1), dtype=np.int64)
             f = _level3_fast(
                 P,
                 z,
@@ -1125,8 +1149,10 @@ def _depth_nd_fast(P, Q, cf_top, cd_top, cf_3, cd_3, perms, psigns, bc):
                 W,
                 Wa,
                 wk,
+                cache,
             )
         else:
+            cache = np.full((n, n), -1, dtype=np.int64)
             Cq = C[:nc].copy()
             f = nc
             done = np.zeros(nc, dtype=np.bool_)
@@ -1166,6 +1192,7 @@ def _depth_nd_fast(P, Q, cf_top, cd_top, cf_3, cd_3, perms, psigns, bc):
                     W,
                     Wa,
                     wk,
+                    cache,
                 )
                 if v < f:
                     f = v
