@@ -686,3 +686,34 @@ def test_guarantees_reject_bad_sizes():
         with pytest.raises(ParameterError):
             fn(5, 0)
     assert math.isclose(get_algorithm("radon").probability, 1 - DELTA)
+
+
+class _FixedSeed:
+    """Stands in for the Generator of the registry's radon entry: hands out one tree seed."""
+
+    def __init__(self, seed: int):
+        self.seed = seed
+
+    def integers(self, lo, hi):
+        return self.seed
+
+
+def test_multiscale_finding_raw_radon_below_g_and_the_registry_raises():
+    """Finding (issue 11 item 3): on multi-scale input (3-D, coordinates at 2**-600, 1, 2**400)
+    the rounded iterated Radon point falls below the declared g with far more than DELTA
+    probability (6-12 % measured); tree seed 7 on this instance gives depth 1 < g = 2. The
+    registry entry verifies multi-scale input exactly and raises instead of returning it."""
+    from ppadrc.errors import DegenerateInputError
+    from ppadrc.geometry import radon as radon_mod
+    from ppadrc.geometry.depth import halfspace_depth
+    from ppadrc.testing.points import input_classes
+
+    pts = input_classes(40, 3, np.random.default_rng(1000))["mixed_magnitude"]
+    assert radon_mod.is_multiscale(pts)
+    g = radon_mod.radon_guarantee(40, 3)
+    raw, _ = radon_mod._compute_seeded(pts, 7)
+    assert int(halfspace_depth(pts, raw[None])[0]) < g == 2
+    with pytest.raises(DegenerateInputError, match="multi-scale"):
+        radon_mod._compute(pts, _FixedSeed(7))
+    # a single-scale set is not flagged (no extra verification, results unchanged)
+    assert not radon_mod.is_multiscale(np.random.default_rng(0).normal(size=(1000, 3)))
