@@ -184,7 +184,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "--call-timeout",
         type=float,
         default=None,
-        help="interrupt a call running longer, record a timeout (default 20)",
+        help="interrupt a call running longer, record a timeout (default 10)",
     )
     s.add_argument("--no-crosscheck", action="store_true", help="skip the data-depth ratios")
     s.add_argument("--no-baseline", action="store_true", help="skip the LP baseline ratio")

@@ -111,17 +111,20 @@ def _batch(alg: Any, spec: BenchSpec, dist: str, n: int, d: int, per_call: float
 
 
 def run_cell(
-    alg: Any, spec: BenchSpec, d: int, n: int, dist: str
+    alg: Any, spec: BenchSpec, d: int, n: int, dist: str, first: bool = True
 ) -> tuple[dict[str, Any], dict[str, Any] | None, list[int]]:
-    """Measure one cell: (cell JSON, worst (points, seed) or None, all exact depths)."""
+    """Measure one cell: (cell JSON, worst (points, seed) or None, all exact depths).
+    ``first``: the first cell of (algorithm, d) in the run, whose warm-up may compile numba
+    kernels and gets ``warmup_timeout``; later warm-ups get ``call_timeout``."""
     cell: dict[str, Any] = {"algorithm": alg.name, "d": d, "n": n, "distribution": dist}
     g = int(alg.guarantee(n, d))
     cell.update(guarantee=g, guarantee_probability=alg.probability)
     call = _caller(alg)
+    warm_limit = spec.warmup_timeout if first else spec.call_timeout
     cell["slowest_call_s"] = 0.0
     try:
         warm = make_points(dist, n, d, spec.seed, WARMUP)
-        _, cell["warmup_s"] = timed_limited(lambda: call(warm, 0), spec.warmup_timeout)
+        _, cell["warmup_s"] = timed_limited(lambda: call(warm, 0), warm_limit)
     except ParameterError as exc:
         cell.update(status="skipped", skip_reason=f"algorithm refused: {exc}"[:300])
         return cell, None, []
@@ -130,9 +133,9 @@ def run_cell(
     except CallTimeout:
         cell.update(
             status="skipped",
-            skip_reason=f"warm-up call exceeded warmup_timeout={spec.warmup_timeout} s",
+            skip_reason=f"warm-up call exceeded {warm_limit} s (timeout)",
             timeouts=1,
-            slowest_call_s=spec.warmup_timeout,
+            slowest_call_s=warm_limit,
         )
         return cell, None, []
     times, sets, seeds, centres = [], [], [], []
@@ -218,6 +221,7 @@ def run_bench(
     bar = tqdm(total=total, disable=not progress, desc="bench", unit="cell")
     cells, checks = [], []
     too_slow: dict[tuple[str, int, str], str] = {}
+    seen: set[tuple[str, int]] = set()
     t0 = time.perf_counter()
     for name, d, dist, n in grid:
         alg = algs[name]
@@ -237,7 +241,8 @@ def run_bench(
             bar.update()
             continue
         t_cell = time.perf_counter()
-        cell, worst, depths = run_cell(alg, spec, d, n, dist)
+        cell, worst, depths = run_cell(alg, spec, d, n, dist, first=(name, d) not in seen)
+        seen.add((name, d))
         # everything of the cell: warm-up, repeats, depth evaluation, batch
         cell["cell_s"] = time.perf_counter() - t_cell
         cells.append(cell)

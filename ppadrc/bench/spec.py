@@ -15,8 +15,9 @@ Limits that keep a run bounded are data too, and each is reported when it skips 
   larger n of the same (algorithm, d, distribution) are skipped (recorded, with the time that
   caused it); the timed repeats of a cell stop once they used repeats * max_call_seconds.
 * ``call_timeout``: a call still running after this many seconds is interrupted (SIGALRM, main
-  thread only) and recorded as a timeout (the warm-up call, which may compile numba kernels,
-  gets ``warmup_timeout``); larger n of the same (algorithm, d, distribution) are skipped.
+  thread only) and recorded as a timeout (the warm-up call of the first cell of an (algorithm,
+  d), which may compile numba kernels, gets ``warmup_timeout``); larger n of the same
+  (algorithm, d, distribution) are skipped.
 * ``batch_size`` / ``batch_max_points`` / ``batch_seconds``: sets per batched call
   (``centerpoint_batch``), capped so that batch_size * n <= batch_max_points and the batch's
   estimated time (per-call median times sets) stays within batch_seconds.
@@ -66,7 +67,7 @@ class BenchSpec:
     seed: int = 0
     alpha: float = 0.01
     max_call_seconds: float = 1.0
-    call_timeout: float = 20.0
+    call_timeout: float = 10.0
     warmup_timeout: float = 180.0
     batch_size: int = 200
     batch_max_points: int = 20_000
