@@ -10,6 +10,19 @@ Determinism: randomized algorithms (``radon``) draw from ``rng``; ``rng=None`` m
 seed ``DEFAULT_SEED`` (0), so every call with the same input returns the same point. Pass an
 int seed or a ``numpy.random.Generator`` for other (independent) draws.
 
+Method choice of the exact entries (by n and d; every returned point's exact depth is reported):
+
+* ``exact``: d = 1: lower median (any n); d = 2, 3, 4 with n <= 400, 60, 25 (``exact.MAX_N``):
+  the Tukey median by LPs over the enumerated depth-region halfspaces; larger n: a centerpoint
+  (depth >= ceil(n/(d+1)), not necessarily the deepest point) by cutting planes
+  (``cutting_plane``). d = 3 batches with n <= 60 use the numba batch kernel.
+* ``exact2d``: n <= 200 (``exact2d.KERNEL_MAX_N``): the O(n^3) pair-halfplane numba kernel
+  (results bit-identical to earlier versions); larger n: cutting planes.
+* ``median`` (d = 1): the lower median, any n.
+
+No entry has an n limit: the enumeration methods are used only where their O(n^d) tables fit;
+the cutting-plane method needs O(n) memory plus bounded work blocks.
+
 Paper notation: for a set of |N| points in R^d an algorithm with guarantee g tolerates
 n_f < g(|N|, d) faulty points (a point of depth > n_f lies in the convex hull of the normal
 points); the fault condition (eq. 5 of the paper) must use the algorithm's real g.
