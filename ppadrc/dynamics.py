@@ -27,8 +27,8 @@ generic path in d <= 4; in d >= 5 (``tverberg`` only) the depth its Tverberg par
 acceptable point exists stops the run with :class:`~ppadrc.errors.DegenerateInputError` naming
 (run, t, i) — never a silent wrong answer. A randomized algorithm (``radon``) may miss its
 guarantee (probability <= its δ per set): every such set is counted, and every (t, i) where
-the depth fell below n_f(t) + 1 (where safety is no longer implied) is recorded
-(``Transcript.low_depth``, ``run_batch(details=True)``, ``ppadrc simulate``'s summary).
+the depth fell below n_f + 1 (n_f: faulty messages in the set; there safety is not implied)
+is recorded (``Transcript.low_depth``, ``run_batch(details=True)``, ``ppadrc simulate``).
 
 ``centerpoint_depth = "n/6"`` (scenario option; d = 3 with ``exact``, the paper's Section
 VI-B): the fault condition uses g(m, 3) = ceil(m/6), and the kernel still computes the exact
@@ -472,10 +472,11 @@ class Transcript:
     algorithm missed its guarantee); final: x̄(T) (n̄, d); adj: G(t) (T, n, n); n_approx /
     max_violation: rounding-level centerpoints (see ``run_kernel``); n_relaxed: centerpoints
     accepted under ``centerpoint_depth`` below ceil(m/(d+1)); low_depth: every (t, i) of the
-    whole run (not only recorded rounds) where the depth fell below n_f(t) + 1, as int rows
-    (t, i, depth, n_f, m) (only a randomized algorithm can produce one); n_below_guarantee:
-    centerpoints below the algorithm's g(m, d) (randomized algorithms only); engine:
-    ``"kernel"`` or ``"generic"``.
+    whole run (not only recorded rounds) where the depth fell below n_f + 1, n_f = the number of
+    faulty messages in agent i's set (a point of depth > n_f lies in the hull of the normal
+    ones), as int rows (t, i, depth, n_f, m) (only a randomized algorithm can produce one);
+    n_below_guarantee: centerpoints below the algorithm's g(m, d) (randomized algorithms
+    only); engine: ``"kernel"`` or ``"generic"``.
     """
 
     rounds: np.ndarray
@@ -681,7 +682,8 @@ def _run_generic(sc: Scenario, inputs: RunInputs, record_every: int, run: int) -
     the kernels. Every returned point's depth is computed exactly (d <= 4) or taken from its
     proof (``tverberg`` in d >= 5), so there is no rounding tolerance: a deterministic
     algorithm below its guarantee is an error (never a silent wrong point); a randomized one
-    below its g(m, d) is counted, and below n_f(t) + 1 recorded in ``low_depth``."""
+    below its g(m, d) is counted, and below n_f + 1 (n_f: faulty messages in the set)
+    recorded in ``low_depth``."""
     from .geometry.depth import halfspace_depth
 
     alg = scenario_algorithm(sc)
@@ -708,7 +710,6 @@ def _run_generic(sc: Scenario, inputs: RunInputs, record_every: int, run: int) -
     eta = np.zeros_like(x)
     y = np.empty_like(x)
     buf = np.empty((sc.n_agents + 1, d))
-    n_f = np.count_nonzero(adj[:, :nb, nb:], axis=-1)
     low: list[tuple[int, int, int, int, int]] = []
     n_below = 0
     s = np.empty((nb, d))
@@ -744,8 +745,9 @@ def _run_generic(sc: Scenario, inputs: RunInputs, record_every: int, run: int) -
                     )  # fmt: skip
                 n_below += 1
                 viol[i] = np.inf
-            if dep[i] < n_f[t, i] + 1:
-                low.append((t, i, int(dep[i]), int(n_f[t, i]), m))
+            n_recv = int(np.count_nonzero(has[:nf, i]))  # faulty messages in the set
+            if dep[i] < n_recv + 1:
+                low.append((t, i, int(dep[i]), n_recv, m))
         if record_every > 0 and t % record_every == 0:
             ri = t // record_every
             recS[ri], recD[ri], recV[ri] = s, dep, viol
@@ -795,7 +797,8 @@ def run_batch(sc: Scenario, seed: int, run_indices, *, check: bool = True, detai
 
     details=True adds a fourth element, a dict: ``n_relaxed`` (R,), ``n_below_guarantee``
     (R,) and ``low_depth``: int rows (run, t, i, depth, n_f, m), every (t, i) of these runs
-    where a centerpoint's depth fell below n_f(t) + 1 (randomized algorithms only)."""
+    where a centerpoint's depth fell below n_f + 1 (n_f: faulty messages in the set;
+    randomized algorithms only)."""
     _check_supported(sc)
     runs = [int(r) for r in np.atleast_1d(run_indices)]
     shared = None if graph_is_random(sc) else build_graphs(sc)

@@ -134,9 +134,9 @@ def simulate(
     ``max_violation`` (R,) (rounding-level centerpoints), ``n_relaxed`` (R,) (accepted under
     ``centerpoint_depth`` below ceil(m/(d+1))), ``n_below_guarantee`` (R,) (a randomized
     algorithm below its g) and ``low_depth`` (E, 6) int rows (run, t, i, depth, n_f, m): every
-    (t, i) where a centerpoint's depth fell below n_f(t) + 1. Bit-identical for any
-    ``workers``/``chunk``. With several workers the kernels are compiled once, here, before
-    the pool starts (:func:`warm_up`).
+    (t, i) where a centerpoint's depth fell below n_f + 1 (n_f: faulty messages in the set).
+    Bit-identical for any ``workers``/``chunk``. With several workers the kernels are
+    compiled once, here, before the pool starts (:func:`warm_up`).
 
     workers: worker processes (None: :func:`default_workers`); at most one per chunk, and a
     single chunk runs in this process. chunk: runs per chunk (None: :data:`DEFAULT_CHUNK`).
@@ -280,7 +280,8 @@ def centerpoint_summary(sc: Scenario, res: dict[str, np.ndarray]) -> dict[str, A
     """The centerpoint algorithm of the runs and what its points achieved: engine, guarantee,
     centerpoints accepted under ``centerpoint_depth`` below ceil(m/(d+1)), a randomized
     algorithm's misses of its guarantee, and every (run, t, i) where the depth fell below
-    n_f(t) + 1 (there the safety argument does not apply: such runs are reported)."""
+    n_f + 1 (n_f: faulty messages in the set; there the safety argument does not apply: such
+    runs are reported)."""
     from .network.from_scenario import scenario_guarantee
 
     _, text, prob = scenario_guarantee(sc)

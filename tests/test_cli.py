@@ -120,3 +120,36 @@ def test_simulate_cli_on_presets(name, tmp_path, capsys):
         assert z["final_values"].shape == (6, sc.n_normal, sc.dimension)
         assert z["transcript_X"].shape[:2] == (2, 6)
     assert not (out_dir / ".checkpoint").exists()
+
+
+def test_simulate_summary_reports_the_centerpoint_and_its_misses(tmp_path, capsys):
+    """A generic-path run with a randomized algorithm: the summary names the engine and the
+    guarantee, counts misses of the guarantee and lists every (run, t, i) whose depth fell
+    below n_f + 1 (here none can: no faulty agent, and every depth is >= 1); final_values.npz
+    holds the rows."""
+    sc = load_scenario("paper-2d").replace(
+        iterations=5, centerpoint="radon", faulty={"count": 0, "strategy": {"kind": "silent"}}
+    )
+    f = tmp_path / "radon.json"
+    f.write_text(json.dumps(sc.to_json()))
+    rc, out, _ = run_cli(
+        capsys, "simulate", "--scenario", str(f), "--runs", "3", "--workers", "1",
+        "--out", str(tmp_path / "o"), "--no-progress",
+    )  # fmt: skip
+    assert rc == 0
+    cp = json.loads(out)["centerpoint"]
+    assert cp["algorithm"] == "radon" and cp["engine"] == "generic"
+    assert cp["guarantee_probability"] == pytest.approx(0.999)
+    assert cp["depth_below_n_f_plus_1"] == {"count": 0, "runs_affected": 0, "listed": []}
+    assert cp["below_guarantee"]["count"] >= 0
+    with np.load(tmp_path / "o" / "final_values.npz") as z:
+        assert z["low_depth"].shape == (0, 6) and z["n_below_guarantee"].shape == (3,)
+
+
+def test_simulate_cli_bad_centerpoint_names_the_parameter(tmp_path, capsys):
+    data = load_scenario("paper-3d").to_json()
+    data["centerpoint"] = "exact2d"
+    f = tmp_path / "bad.json"
+    f.write_text(json.dumps(data))
+    rc, _, err = run_cli(capsys, "simulate", "--scenario", str(f), "--out", str(tmp_path / "o"))
+    assert rc == 2 and json.loads(err)["parameter"] == "centerpoint"

@@ -193,3 +193,38 @@ def test_simulate_bad_arguments(kw, param):
     with pytest.raises(ParameterError) as exc:
         montecarlo.simulate(sc, **kw)
     assert exc.value.parameter == param
+
+
+def generic_radon(iterations=6):
+    """paper-2d with radon (generic path, randomized) and no faulty agents (radon's g = 1)."""
+    return load_scenario("paper-2d").replace(
+        iterations=iterations,
+        centerpoint="radon",
+        faulty={"count": 0, "strategy": {"kind": "silent"}},
+    )
+
+
+def test_generic_path_resumes_bit_identically_with_its_outputs(tmp_path, monkeypatch):
+    """The generic path's per-run outputs (misses of the guarantee, low-depth rows) go through
+    the checkpoint: an interrupted run resumed gives the same arrays as an uninterrupted one."""
+    sc = generic_radon()
+    ref = montecarlo.simulate(sc, runs=20, seed=3, chunk=5, workers=1)
+    ck = interrupted_checkpoint(tmp_path, monkeypatch, sc)
+    with np.load(next(ck.glob("chunk_*.npz"))) as z:
+        assert {"low_depth", "n_below_guarantee", "n_relaxed"} <= set(z.files)
+    res = montecarlo.simulate(sc, runs=20, seed=3, chunk=5, workers=1, checkpoint_dir=ck)
+    for key in ("finals", "n_below_guarantee", "low_depth", "n_relaxed", "n_approx"):
+        assert np.array_equal(res[key], ref[key]), key
+
+
+def test_warm_up_compiles_in_the_parent_and_changes_nothing(monkeypatch):
+    """With several workers simulate runs one round of run 0 in this process first (so the
+    kernels compile once); the results are those of one worker."""
+    sc = load_scenario("paper-2d").replace(iterations=12)
+    calls = []
+    real = montecarlo.warm_up
+    monkeypatch.setattr(montecarlo, "warm_up", lambda s, seed: calls.append(seed) or real(s, seed))
+    par = montecarlo.simulate(sc, runs=4, seed=2, chunk=2, workers=2)
+    assert calls == [2]
+    one = montecarlo.simulate(sc, runs=4, seed=2, chunk=2, workers=1)
+    assert calls == [2] and np.array_equal(par["finals"], one["finals"])

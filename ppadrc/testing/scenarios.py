@@ -193,18 +193,21 @@ def scenarios(
 ):
     """A valid PP-ADRC scenario (``Scenario``) within the paper's hypotheses (module docstring).
 
-    d: dimension (the dynamics runs d = 2, 3). noise: λ > 0 (True), λ = 0 (False) or either
-    (None). include_self: the reading (None: either). graph_kinds: from ``complete``,
-    ``random_in_neighbourhoods``, ``explicit``. fault_kinds: restrict the fault strategy.
+    d: dimension (1..10; the numba kernels run d = 2, 3, the generic path the rest). noise: λ > 0
+    (True), λ = 0 (False) or either (None). include_self: the reading (None: either). graph_kinds:
+    from ``complete``, ``random_in_neighbourhoods``, ``explicit``. fault_kinds: restricts the
+    fault strategy.
     partial_noise: noise on a strict subset of the dimensions (True), on all (False), either
-    (None). Initial states: small integers (duplicates, collinear subsets) or floats, 0.0 or
+    (None); d = 1 has no strict subset, so there it is always on all. Initial states: small
+    integers (duplicates, collinear subsets) or floats, 0.0 or
     of magnitude >= TINY unless ``extreme_values`` (then any finite double, subnormals included,
     in the states and the faulty agents' placements: mixed magnitudes);
     ``states`` = "grid" or "floats" picks one of the two (None: either).
     centerpoint: a registered algorithm valid for d (None: the scenario default, exact2d for
     d = 2, exact for d = 1, 3, 4, tverberg for d >= 5); the fault condition then uses its
-    guarantee g(m, d) (module docstring), and the received sets of the exact algorithms in
-    d >= 3 keep m >= d + 3 (F5; the approximate ones need no such floor)."""
+    guarantee g(m, d) (module docstring), and the received sets keep m >= d + 3 for the exact
+    algorithms in d >= 3 and for exact / tverberg on the generic path in d >= 2 (m = d + 2
+    points have a single-point depth-2 region, F5; radon and the 2-D kernel need no floor)."""
     from ..scenario import Scenario, default_centerpoint
 
     alg_name = default_centerpoint(d) if centerpoint is None else centerpoint
@@ -214,7 +217,13 @@ def scenarios(
 
         g = get_algorithm(centerpoint).guarantee
     self_ = draw(st.booleans()) if include_self is None else bool(include_self)
-    m_min = d + 3 if d >= 3 and alg_name == "exact" else 1
+    # sets of m = d + 2 points: the depth-2 region is one Radon point, rarely a double; the
+    # kernels accept it at rounding level (2-D), the generic exact / tverberg paths cannot
+    kernel = (d, alg_name) in ((2, "exact2d"), (3, "exact"))
+    floor = (d >= 3 and alg_name == "exact") or (
+        d >= 2 and not kernel and alg_name in ("exact", "tverberg")
+    )
+    m_min = d + 3 if floor else 1
     nb_lo = max(2, m_min + 1 - int(self_))
     if max_normal < nb_lo:
         raise InvalidArgument(
@@ -277,7 +286,7 @@ def scenarios(
         step = {"kind": "constant", "value": draw(st.floats(gl, gm)), "gamma_l": gl, "gamma_m": gm}
     else:
         step = {"kind": "uniform", "gamma_l": gl, "gamma_m": gm}
-    partial = draw(st.booleans()) if partial_noise is None else bool(partial_noise)
+    partial = d >= 2 and (draw(st.booleans()) if partial_noise is None else bool(partial_noise))
     dims = None
     if partial:
         dims = sorted(draw(st.sets(st.integers(0, d - 1), min_size=1, max_size=d - 1)))
