@@ -30,36 +30,33 @@ from ppadrc.geometry.radon import DELTA, is_multiscale
 from ppadrc.testing.points import input_classes
 
 ALPHA = 0.01  # family-wise error rate of this file
-DIMS_N = {2: 60, 3: 40}  # (d, n) of the instances
+SIZES = [(2, 60), (2, 600), (3, 40)]  # (d, n) of the instances (radon's g: 7, 66, 2)
 INSTANCES = 3
-CELLS = [
-    (d, kind) for d, n in DIMS_N.items() for kind in input_classes(n, d, np.random.default_rng(0))
-]
+CELLS = [(d, n, k) for d, n in SIZES for k in input_classes(n, d, np.random.default_rng(0))]
 K = len(CELLS)
 # classes on which raising is declared: degenerate up to rounding (radon docstring), multi-scale
 MAY_RAISE = {"collinear_up_to_rounding", "coplanar_up_to_rounding", "mixed_magnitude"}
 
 
-def _instances(d: int, kind: str) -> list[np.ndarray]:
-    n = DIMS_N[d]
+def _instances(d: int, n: int, kind: str) -> list[np.ndarray]:
     return [
-        input_classes(n, d, np.random.default_rng(7000 + 10 * d + i))[kind]
+        input_classes(n, d, np.random.default_rng(7000 + 10 * d + n + i))[kind]
         for i in range(INSTANCES)
     ]
 
 
 # the exact depth of multi-scale 3-D input is slow (~1 s per point): that cell runs with --runslow
 RADON_CELLS = [
-    pytest.param(d, k, marks=pytest.mark.slow) if (d, k) == (3, "mixed_magnitude") else (d, k)
-    for d, k in CELLS
+    pytest.param(d, n, k, marks=pytest.mark.slow) if (d, k) == (3, "mixed_magnitude") else (d, n, k)
+    for d, n, k in CELLS
 ]
 
 
-@pytest.mark.parametrize(("d", "kind"), RADON_CELLS)
-def test_radon_probability_holds_per_class(d, kind):
+@pytest.mark.parametrize(("d", "n", "kind"), RADON_CELLS)
+def test_radon_probability_holds_per_class(d, n, kind):
     runs = scaled(120) // INSTANCES + 1
     fails = returned = raised = 0
-    for i, pts in enumerate(_instances(d, kind)):
+    for i, pts in enumerate(_instances(d, n, kind)):
         for s in range(runs):
             try:
                 res = centerpoint(pts, "radon", rng=1_000_003 * i + s)
@@ -72,21 +69,21 @@ def test_radon_probability_holds_per_class(d, kind):
     if raised:
         assert kind in MAY_RAISE, f"radon raised on {raised} runs of the undeclared class {kind}"
         if kind == "mixed_magnitude":
-            assert all(is_multiscale(p) for p in _instances(d, kind))
+            assert all(is_multiscale(p) for p in _instances(d, n, kind))
     if returned == 0:
         return  # the declared outcome on this class is DegenerateInputError, always
     p = binomtest(fails, returned, DELTA, alternative="greater").pvalue
     assert p >= ALPHA / K, (
-        f"radon on {kind} (d={d}): {fails}/{returned} runs below g; one-sided exact binomial "
-        f"p = {p:.3g} < alpha/K = {ALPHA / K:.3g}"
+        f"radon on {kind} (d={d}, n={n}): {fails}/{returned} runs below g; one-sided exact "
+        f"binomial p = {p:.3g} < alpha/K = {ALPHA / K:.3g}"
     )
 
 
-@pytest.mark.parametrize(("d", "kind"), CELLS)
-def test_tverberg_deterministic_guarantee_per_class(d, kind):
-    for pts in _instances(d, kind):
+@pytest.mark.parametrize(("d", "n", "kind"), CELLS)
+def test_tverberg_deterministic_guarantee_per_class(d, n, kind):
+    for pts in _instances(d, n, kind):
         try:
             res = centerpoint(pts, "tverberg")
         except DegenerateInputError:
             continue  # declared: no float point with a verified proof of depth g
-        assert res.depth >= res.guarantee, f"tverberg on {kind} (d={d}): {res.depth} < g"
+        assert res.depth >= res.guarantee, f"tverberg on {kind} (d={d}, n={n}): {res.depth} < g"

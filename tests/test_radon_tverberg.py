@@ -717,3 +717,19 @@ def test_multiscale_finding_raw_radon_below_g_and_the_registry_raises():
         radon_mod._compute(pts, _FixedSeed(7))
     # a single-scale set is not flagged (no extra verification, results unchanged)
     assert not radon_mod.is_multiscale(np.random.default_rng(0).normal(size=(1000, 3)))
+
+
+def test_flat_snapping_finding_never_returns_a_point_outside_the_hull():
+    """Finding (issue 11 item 3): on exactly coplanar integer points the root snapped onto the
+    plane could leave the hull, (0, -3 - 2e-15, 5 + 2e-15) with depth 0, against the declared
+    deterministic depth >= 1. Snapped candidates of depth 0 are now skipped."""
+    from ppadrc.errors import DegenerateInputError
+    from ppadrc.geometry import centerpoint
+    from ppadrc.testing.points import input_classes
+
+    pts = input_classes(40, 3, np.random.default_rng(7070))["coplanar_exact"]
+    try:
+        res = centerpoint(pts, "radon", rng=33)
+    except DegenerateInputError:
+        return
+    assert res.depth >= 1 and res.certificate["structure"] == "flat"

@@ -698,6 +698,14 @@ def _compute_seeded(p: np.ndarray, seed: int) -> tuple[np.ndarray, dict[str, Any
                 nz = np.nonzero(sup > 0)[0]
                 if not _exactly_in_hull_of_data(p, cand, nz, sup[nz]):
                     continue
+            elif g > 1:
+                # snapping onto the flat can push a root near the hull boundary out of the hull
+                # (finding: 3-D coplanar integer points, root (0, -3 - 2e-15, 5 + 2e-15), depth
+                # 0); such a candidate is skipped (exact depth, on the flat only)
+                from .depth import halfspace_depth
+
+                if int(halfspace_depth(p, cand[None, :])[0]) < 1:
+                    continue
             cert["method"] = "iterated-radon-tree-on-flat"
             cert["flat_dim"] = st.dim
             cert["arity"] = st.dim + 2
