@@ -19,22 +19,25 @@ Algorithm (``cutting_plane_centerpoint``), with g = ceil(n/(d+1)):
    found exactly (``exact._affine_basis``); for r < d the problem is solved in the r coordinates
    of an exact chart of aff(X) and the candidates are lifted exactly (``exact._hull_chart``);
    lifts that are not float64 are not used.
-2. In a frame centred on the coordinate-wise median and scaled by a power of two (the distance
-   to the (n - g + 1)-th nearest point), cuts C_u for a fixed set of directions (the 2d axis
+2. In a frame centred on the coordinate-wise median and whitened by the principal axes of the
+   n - g + 1 central points (an affine map: depth is affine invariant; thin regions of
+   near-degenerate data become round), cuts C_u for a fixed set of directions (the 2d axis
    directions, evenly spread directions) start the outer approximation. Each right-hand side is
-   relaxed outward by a bound on its floating-point error, so every cut stays valid for the true
-   data.
+   relaxed outward by a bound on its floating-point error (frame map and dot products), so every
+   cut stays valid for the true data.
 3. Loop: the Chebyshev centre (z, t) of the current polytope (largest inscribed ball, one HiGHS
-   LP, ``scipy.optimize.linprog``) is the candidate. A floating-point separation oracle searches
-   for directions u with few points in {u . (x - z) >= 0}: in d = 2 the angular sweep around z;
-   in d = 3 the same sweep after projecting along each v_j = x_j - z (the minimising halfspace
-   of the depth recursion contains such a line); in d = 4 two levels of projections over a
-   sample of the v_j. Every direction found is turned into its cut C_u, added when it is
-   violated at z. The candidate's *exact* Tukey depth is computed with
-   ``ppadrc.geometry.depth.halfspace_depth`` (exact predicates) in the input coordinates: for
-   the first centre in d <= 3 before any oracle call (it usually passes), otherwise when the
-   oracle finds no violated cut. When the oracle finds nothing although the exact depth is below
-   g, it runs with 8x (d = 3) the sampled rows from then on.
+   LP, ``scipy.optimize.linprog``) is the candidate; when the polytope is needle-like in the LP
+   frame (t < 0.05) the LP frame is re-shaped from its 2d axis-extreme points (``reframe``), so
+   tiny regions (clusters far apart) are reached in few rounds. A floating-point separation
+   oracle searches for directions u with few points in {u . (x - z) >= 0}: in d = 2 the angular
+   sweep around z; in d = 3 the same sweep after projecting along each v_j = x_j - z (the
+   minimising halfspace of the depth recursion contains such a line); in d = 4 two levels of
+   projections over a sample of the v_j. Every direction found is turned into its cut C_u, added
+   when it is violated at z. The candidate's *exact* Tukey depth is computed with
+   ``ppadrc.geometry.depth.halfspace_depth`` (exact predicates) in the input coordinates: for the
+   first centre in d <= 3 before any oracle call (it usually passes), otherwise when the oracle
+   finds no violated cut. When the oracle finds nothing although the exact depth is below g, it
+   runs with 8x (d = 3) the sampled rows from then on.
 4. The returned point has exact depth >= g, always computed and reported; the oracle and the LP
    are heuristics that only decide which point is tried. If the exact depth is below g after the
    oracle found nothing (a region thinner than the LP's resolution, a region holding no float64
