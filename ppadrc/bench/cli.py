@@ -68,6 +68,7 @@ def spec_from_args(args: argparse.Namespace):
     ns = _split(args.n, "n", int)
     if ns is not None:
         kw["ns"] = ns
+        kw["n_cap"] = {}  # explicit sizes: no default-grid cap
     dists = _split(args.distributions, "distributions")
     if dists is not None:
         kw["distributions"] = dists

@@ -226,7 +226,12 @@ def run_bench(
     for name, d, dist, n in grid:
         alg = algs[name]
         bar.set_postfix_str(f"{name} d={d} n={n} {dist}")
-        reason = _refusal(alg, n, d) or too_slow.get((name, d, dist))
+        cap = spec.n_cap.get(d)
+        reason = (
+            _refusal(alg, n, d)
+            or too_slow.get((name, d, dist))
+            or (f"n > n_cap[{d}]={cap} (default grid, run time)" if cap and n > cap else None)
+        )
         if reason is not None:
             cells.append(
                 {

@@ -22,6 +22,9 @@ Limits that keep a run bounded are data too, and each is reported when it skips 
   (``centerpoint_batch``), capped so that batch_size * n <= batch_max_points and the batch's
   estimated time (per-call median times sets) stays within batch_seconds.
 
+* ``n_cap[d]``: the default grid's largest n per d (run time on this machine; ``--n`` on the
+  command line clears it); larger cells are recorded as skipped with this reason.
+
 These timing-dependent decisions only drop work, and every drop is recorded in the result.
 """
 
@@ -45,6 +48,9 @@ DISTRIBUTIONS = (
 
 #: default largest n with an exact depth evaluation of the returned points, per d
 DEFAULT_DEPTH_MAX_N = {1: 100_000, 2: 10_000, 3: 1_000, 4: 200}
+
+#: default grid's largest n per d (keeps ``ppadrc bench`` with defaults within its time budget)
+DEFAULT_N_CAP = {2: 10_000, 3: 1_000, 4: 100, 6: 1_000}
 
 
 @dataclass(frozen=True)
@@ -73,6 +79,7 @@ class BenchSpec:
     batch_max_points: int = 20_000
     batch_seconds: float = 1.0
     depth_max_n: dict[int, int] = field(default_factory=lambda: dict(DEFAULT_DEPTH_MAX_N))
+    n_cap: dict[int, int] = field(default_factory=lambda: dict(DEFAULT_N_CAP))
     #: (d, n, queries) rows of the exact-depth comparison with data-depth
     crosscheck: tuple[tuple[int, int, int], ...] = ((2, 1000, 200), (3, 1000, 20), (4, 200, 5))
     #: (algorithm, d, n, sets) rows of the LP-per-call baseline against a batched kernel
@@ -82,6 +89,7 @@ class BenchSpec:
         out = asdict(self)
         out["schema"] = SPEC_SCHEMA
         out["depth_max_n"] = {str(k): v for k, v in self.depth_max_n.items()}
+        out["n_cap"] = {str(k): v for k, v in self.n_cap.items()}
         for k in ("algorithms", "dims", "ns", "distributions"):
             if out[k] is not None:
                 out[k] = list(out[k])
@@ -109,14 +117,15 @@ class BenchSpec:
                 if not isinstance(data[k], list | tuple):
                     raise ParameterError(k, "expected a list of rows")
                 data[k] = tuple(tuple(r) if isinstance(r, list | tuple) else r for r in data[k])
-        if "depth_max_n" in data:
-            dm = data["depth_max_n"]
-            if not isinstance(dm, dict):
-                raise ParameterError("depth_max_n", "expected an object {d: n}")
-            try:
-                data["depth_max_n"] = {int(k): v for k, v in dm.items()}
-            except ValueError:
-                raise ParameterError("depth_max_n", "keys must be integers d") from None
+        for key in ("depth_max_n", "n_cap"):
+            if key in data:
+                dm = data[key]
+                if not isinstance(dm, dict):
+                    raise ParameterError(key, "expected an object {d: n}")
+                try:
+                    data[key] = {int(k): v for k, v in dm.items()}
+                except ValueError:
+                    raise ParameterError(key, "keys must be integers d") from None
         return validate(cls(**data))
 
     def algorithm_names(self) -> tuple[str, ...]:
@@ -207,9 +216,11 @@ def validate(spec: BenchSpec, extra: dict[str, Any] | None = None) -> BenchSpec:
             get_algorithm(row[0])
         except ParameterError as exc:
             raise ParameterError("baseline", str(exc).split(": ", 1)[-1]) from None
-    if not isinstance(spec.depth_max_n, dict):
-        raise ParameterError("depth_max_n", "expected a mapping {d: n}")
-    for d, m in spec.depth_max_n.items():
-        if isinstance(m, bool) or not isinstance(m, int) or m < 0:
-            raise ParameterError("depth_max_n", f"d={d}: must be an integer >= 0; got {m!r}")
+    for key in ("depth_max_n", "n_cap"):
+        mapping = getattr(spec, key)
+        if not isinstance(mapping, dict):
+            raise ParameterError(key, "expected a mapping {d: n}")
+        for d, m in mapping.items():
+            if isinstance(m, bool) or not isinstance(m, int) or m < 0:
+                raise ParameterError(key, f"d={d}: must be an integer >= 0; got {m!r}")
     return spec
