@@ -277,6 +277,11 @@ def test_theoretical_exponents_from_complexity_text():
     assert theoretical_exponent("about (n/(d+1)^2)^log2(d+2) Radon steps", 2) == 2
     assert theoretical_exponent("O(n log n) per set", 3) == 1
     assert theoretical_exponent("O((d+2)^L d^3) time", 2) is None
+    text = "n <= 200: O(n^3) per set; n > 200: cutting planes, O(n log n) per round"
+    assert theoretical_exponent(text, 2, 100) == 3
+    assert theoretical_exponent(text, 2, 10_000) == 1
+    text = "n <= MAX_N[d]: O(n^(d+1)) tests; larger n: per round O(m n) cuts, O(n log n) oracle"
+    assert theoretical_exponent(text, 3) == 4
 
 
 # -- CLI -------------------------------------------------------------------------------------

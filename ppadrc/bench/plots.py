@@ -43,11 +43,35 @@ def _balanced(s: str, i: int) -> int:
     return len(s)
 
 
-def theoretical_exponent(complexity: str, d: int) -> float | None:
+def _segment(complexity: str, n: int | None) -> str:
+    """The part of a method-dependent complexity text that applies at ``n``: texts such as
+    'n <= 200: O(n^3) ...; n > 200: cutting planes ...' or '...; larger n: ...'."""
+    if n is None:
+        return complexity
+    parts = [p.strip() for p in complexity.split(";")]
+    for part in parts:
+        m = re.match(r"n\s*(<=|>)\s*(\d+)\s*:", part)
+        if m and (
+            (m.group(1) == "<=" and n <= int(m.group(2)))
+            or (m.group(1) == ">" and n > int(m.group(2)))
+        ):
+            return part
+    guarded = [p for p in parts if re.match(r"n\s*<=\s*\S+\s*:", p)]
+    larger = [p for p in parts if p.startswith("larger n:")]
+    if guarded and larger:
+        m = re.match(r"n\s*<=\s*(\d+)\s*:", guarded[0])
+        if m and n <= int(m.group(1)):
+            return guarded[0]
+        return larger[0]
+    return complexity
+
+
+def theoretical_exponent(complexity: str, d: int, n: int | None = None) -> float | None:
     """The exponent of n in a complexity text: 'O(n^3)' -> 3, 'O(n^(d+1))' -> d + 1,
     '(n/(d+1)^2)^log2(d+2)' -> log2(d + 2), 'O(n log n)' -> 1 (log factors ignored); None when
-    no power of n is stated."""
-    s = complexity.replace(" ", "")
+    no power of n is stated. With ``n``, a method-dependent text ('n <= 200: ...; n > 200: ...')
+    is read at that n (the largest n of a fit)."""
+    s = _segment(complexity, n).replace(" ", "")
     m = re.search(r"\(n/", s)
     if m:  # (n/...)^E
         end = _balanced(s, m.start())
@@ -97,8 +121,8 @@ def fit_exponents(result: dict[str, Any], distribution: str | None = None) -> li
                 "fitted": fitted,
                 "points": len(pts),
                 "n_range": [min(p[0] for p in pts), max(p[0] for p in pts)],
-                "theoretical": theoretical_exponent(comp, d),
-                "complexity": comp.split(";")[0][:80],
+                "theoretical": theoretical_exponent(comp, d, max(p[0] for p in pts)),
+                "complexity": _segment(comp, max(p[0] for p in pts))[:90],
             }
         )
     return out
