@@ -165,6 +165,7 @@ def write_plots(result: dict[str, Any], exponents: list[dict], out_dir: str) -> 
             [p[0] for p in pts],
             [p[1] for p in pts],
             marker="o",
+            ls={2: "-", 3: "--", 4: "-.", 6: ":"}.get(e["d"], "-"),
             label=f"{e['algorithm']} d={e['d']}: fitted {fit}, theory {th}",
         )
     ax.set_xlabel("n")
