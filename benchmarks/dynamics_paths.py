@@ -1,11 +1,11 @@
 """Cost per centerpoint of the dynamics' two engines: the numba kernels against the generic path.
 
 For each (scenario, algorithm) cell, runs ``ppadrc.dynamics.run_batch`` on R runs x T rounds
-without faulty agents (so radon's g = 1 is met too) and with ``allow_violations`` on (which only
-disables the kernels' settled-state early exit, so every round computes every centerpoint),
-after one warm-up run (numba compilation and caches apart), and prints the wall time per
-centerpoint (= per (run, t, i)), median of the repeats. Output: one JSON object per line, then
-the generic / kernel ratios.
+without faulty agents (radon's g = 1 is met too; 3-D sets have >= 6 points) and with
+``allow_violations`` on (which only disables the kernels' settled-state early exit, so every
+round computes every centerpoint), after one warm-up run (numba compilation and caches apart),
+and prints the wall time per centerpoint (= per (run, t, i)), median of the repeats. Output:
+one JSON object per line, then the generic / kernel ratios.
 
 Usage: ``python benchmarks/dynamics_paths.py [--runs R] [--iterations T] [--repeats K]``
 """
@@ -47,6 +47,8 @@ def main() -> None:
             allow_violations=True,
             faulty={"count": 0, "strategy": {"kind": "silent"}},
         )
+        if sc.dimension == 3:  # m >= d + 3 = 6: tverberg cannot certify m = d + 2 (F5)
+            sc = sc.replace(graph=dict(sc.graph, min_normal_in=6))
         dynamics.run_batch(sc.replace(iterations=2), 0, [0])  # compile / load caches
         times = []
         for _ in range(args.repeats):

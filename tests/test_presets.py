@@ -47,9 +47,20 @@ def test_presets_exist():
         "paper-2d",
         "paper-2d-partial",
         "paper-3d",
+        "paper-3d-approx",
         "paper-privacy",
         "paper-privacy-prime",
     }
+
+
+def test_paper_3d_approx_is_paper_3d_with_the_n6_option():
+    """The same robots, faults, noise and steps as paper-3d; the depth-n/6 option; k >= 6
+    normal in-neighbours (n_f = 1 < ceil(m/6) needs m >= 7)."""
+    a, b = _raw("paper-3d-approx"), _raw("paper-3d")
+    assert a.pop("centerpoint_depth") == "n/6"
+    assert a["graph"].pop("min_normal_in") == 6 and b["graph"].pop("min_normal_in") == 5
+    for key in ("initial_states", "faulty", "graph", "noise", "step_size", "centerpoint"):
+        assert a[key] == b[key], key
 
 
 @pytest.mark.parametrize("name", PRESETS)
@@ -88,6 +99,9 @@ def test_preset_graphs_satisfy_the_papers_condition_every_round(name):
         assert n_in_seen == {7, 8, 9}
     elif name == "paper-3d":  # one faulty robot + k in 5..9 normal ones
         assert n_in_seen == {6, 7, 8, 9, 10}
+    elif name == "paper-3d-approx":  # one faulty robot + k in 6..9 normal ones (n_f < m/6)
+        assert n_in_seen == {7, 8, 9, 10}
+        assert np.all(rep.fault.g == -(-rep.fault.m // 6))
     else:  # complete graph: 4 normal + 1 faulty
         assert n_in_seen == {5}
 
