@@ -35,6 +35,8 @@ Numba-callable entries (call them from your own ``@njit`` code):
   ``climb`` keeps raising the level (warm-started) and returns the deepest verified centre;
   depth -1 (point = the deepest data point) when no point of depth >= k was found, e.g.
   coplanar sets or depth regions with empty interior.
+* ``exact3d_first(P, k)``: ``exact3d_one(P, k, False, False)`` without the double-double
+  certificate of a thin region (same result when depth >= k; depth -1: deepest data point).
 * ``exact3d_zoomed(P, k, climb, verify)``: the same in the zoomed frame.
 * ``exact3d_rounding(P, k, cert, centre) -> (point, depth, certified)``: zoomed, no climbing;
   when no double of depth >= k is found and the LP centre y is certified in D_k, ``certified``
@@ -383,7 +385,29 @@ def exact3d_one(P, k, climb, verify):
         return P[0].copy(), m
     cpt, span = _frame_box(P)
     cert = np.empty((2, 3))
-    pt, dep, _ = _exact3d_core(P, k, climb, verify, cpt, span, cert, np.empty(3))
+    pt, dep, _ = _exact3d_core(P, k, climb, verify, cpt, span, cert, np.empty(3), True)
+    return pt, dep
+
+
+@njit(cache=True)
+def exact3d_first(P, k):
+    """``exact3d_one(P, k, False, False)`` for callers that discard the point when the depth is
+    below k (``kernels.centerpoint_3d``): the same (point, depth) whenever depth >= k, but the
+    double-double certificate of a thin region's LP centre (``_region_depth_one_dd``, the
+    costliest step on collapsed clusters, whose result only changes the point returned with
+    depth -1) is skipped; with depth -1 the point is the deepest data point."""
+    m = P.shape[0]
+    if k <= 0:
+        k = (m + 3) // 4
+    if m == 0:
+        point = np.empty(3)
+        point[:] = np.nan
+        return point, -1
+    if _all_equal(P):
+        return P[0].copy(), m
+    cpt, span = _frame_box(P)
+    cert = np.empty((2, 3))
+    pt, dep, _ = _exact3d_core(P, k, False, False, cpt, span, cert, np.empty(3), False)
     return pt, dep
 
 
@@ -403,7 +427,7 @@ def exact3d_zoomed(P, k, climb, verify):
         return P[0].copy(), m
     cpt, span = _frame_zoom(P, k)
     cert = np.empty((2, 3))
-    pt, dep, _ = _exact3d_core(P, k, climb, verify, cpt, span, cert, np.empty(3))
+    pt, dep, _ = _exact3d_core(P, k, climb, verify, cpt, span, cert, np.empty(3), True)
     return pt, dep
 
 
@@ -423,7 +447,7 @@ def exact3d_rounding(P, k, cert, centre):
     if _all_equal(P):
         return P[0].copy(), m, False
     cpt, span = _frame_zoom(P, k)
-    return _exact3d_core(P, k, False, False, cpt, span, cert, centre)
+    return _exact3d_core(P, k, False, False, cpt, span, cert, centre, True)
 
 
 @njit(cache=True)
@@ -449,7 +473,7 @@ def _axis_equalities(P, tri, tpos, tneg, nt, level, snap):
 
 
 @njit(cache=True)
-def _exact3d_core(P, k, climb, verify, cpt, span, cert, centre):
+def _exact3d_core(P, k, climb, verify, cpt, span, cert, centre, want_cert):
     cf, cd, perms, psigns = _tables()
     m = P.shape[0]
     point = np.empty(3)
@@ -523,7 +547,7 @@ def _exact3d_core(P, k, climb, verify, cpt, span, cert, centre):
                         for c in range(3):
                             z[c] = zr[c]
                         break
-                if e < level:
+                if e < level and want_cert:
                     # no double found: is the centre itself, the exact sum cpt + u/s, in D_k?
                     A2 = np.zeros((3, 3))
                     B2 = np.zeros((3, 3))
@@ -620,8 +644,10 @@ def exact3d_batch(
     (padded buffers). Returns (points (B, 3), exact depths (B,)); every depth is >= the set's
     guarantee ceil(m/4). ``climb=True`` returns the Chebyshev centre of the deepest level found
     (the Tukey median level up to thin regions), ``climb=False`` that of D_{ceil(m/4)}.
-    n > 16 (``BATCH_MAX_N``) runs ``tukey_median`` per set instead. Sets the kernel flags (depth
-    -1: coplanar sets, depth regions with empty interior) are retried with ``tukey_median``; if
+    n > 16 (``BATCH_MAX_N``) runs ``exact.exact_centerpoint`` per set instead (``tukey_median``
+    up to ``exact.MAX_N[3]`` points, above that the cutting-plane centerpoint: exact depth >=
+    ceil(m/4), not necessarily the Tukey median). Sets the kernel flags (depth -1: coplanar sets,
+    depth regions with empty interior) are retried the same way; if
     that fails too, ``on_failure="raise"`` raises DegenerateInputError naming the sets and
     ``"flag"`` returns depth -1 with the deepest data point. ``verify=False`` skips the
     independent ``depth3d_one`` confirmation (the depth is then the exact region depth, see
@@ -649,12 +675,14 @@ def exact3d_batch(
         _batch3(arr, cnts, bool(climb), bool(verify), points, depths)
     else:
         depths[:] = -1
-    from .exact import tukey_median  # the LP Tukey median (scipy) for flagged and large sets
+    # the LP Tukey median (scipy) for flagged and large sets; the cutting-plane centerpoint for
+    # sets beyond the Tukey median's size limit
+    from .exact import exact_centerpoint
 
     failed = []
     for b in np.flatnonzero(depths < 0):
         try:
-            p, cert = tukey_median(arr[b, : cnts[b]])
+            p, cert = exact_centerpoint(arr[b, : cnts[b]])
             points[b], depths[b] = p, cert["depth"]
         except DegenerateInputError:
             failed.append(int(b))

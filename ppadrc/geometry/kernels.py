@@ -19,7 +19,7 @@ from ._certify import _rational_or_box, norm_up, two_sum_err
 from ._scaling import SCALE_FAILED, scale_xy, scaled_copy, unscale_point, upscale_bound
 from .depth import _CD3, _CF3, _PERMS3, _PSIGNS3, depth2d_one, depth3d_one, depth3d_raw
 from .exact2d import centerpoint2d_full
-from .exact3d import exact3d_one, exact3d_rounding
+from .exact3d import exact3d_first, exact3d_rounding
 
 
 @njit(cache=True)
@@ -66,17 +66,17 @@ def centerpoint_3d(buf, m, out):
     """Centerpoint of buf[:m] (m x 3) into out with the ``exact`` kernel; returns (exact depth,
     k = ceil(m/4), violation bound: 0 when depth >= k).
 
-    The depth is always the exact Tukey depth of the returned point. Steps: the shared scaling
-    guard (``SCALE_FAILED``, violation inf, NaN point when it rejects the set); a point repeated
-    >= k times is returned first (as in 2-D; its exact depth is computed); the LP centre in the
-    frame of the whole set (``exact3d_one``); the zoomed LP on the cluster holding D_k with the
-    rounding-level certificate (``exact3d_rounding``): if no double of depth >= k exists but the
-    LP centre y (an exact sum of two doubles) is certified in D_k, the point is fl(y) and the
-    violation is |fl(y) - y| (exact two-sum errors, rounded up: about half an ulp); otherwise the
-    correctly rounded exact rational vertex of D_k nearest the LP centre with its exact distance
-    rounded up (``_certify``); otherwise the centre of the bounding box of the m - k + 1 points
-    nearest the median, with the distance to that box's farthest corner (D_k lies in their
-    hull) as the violation. Every bound is rigorous.
+    The depth is always the exact Tukey depth of the returned point. Steps: the shared scaling guard
+    (``SCALE_FAILED``, violation inf, NaN point when it rejects the set); a point repeated >= k
+    times is returned first (as in 2-D; its exact depth is computed); the LP centre in the frame of
+    the whole set (``exact3d_first``: ``exact3d_one`` without climbing); the zoomed LP on the
+    cluster holding D_k with the rounding-level certificate (``exact3d_rounding``): if no double of
+    depth >= k exists but the LP centre y (an exact sum of two doubles) is certified in D_k, the
+    point is fl(y) and the violation is |fl(y) - y| (exact two-sum errors, rounded up: about half an
+    ulp); otherwise the correctly rounded exact rational vertex of D_k nearest the LP centre with
+    its exact distance rounded up (``_certify``); otherwise the centre of the bounding box of the m
+    - k + 1 points nearest the median, with the distance to that box's farthest corner (D_k lies in
+    their hull) as the violation. Every bound is rigorous.
     """
     cert = np.empty((2, 3))
     dep, k, viol, _ = centerpoint_3d_certified(buf, m, out, cert)
@@ -103,7 +103,7 @@ def centerpoint_3d_certified(buf, m, out, cert):
         if mult >= k:
             out[:] = buf[i]
             return depth3d_one(P, P[i].copy(), cf, cd, perms, psigns), k, 0.0, e
-    pt, dep = exact3d_one(P, k, False, False)
+    pt, dep = exact3d_first(P, k)  # = exact3d_one(P, k, False, False) when dep >= k
     certified = False
     c2 = np.empty((2, 3))
     centre = np.empty(3)
