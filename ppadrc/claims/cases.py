@@ -139,7 +139,8 @@ def graph_sequences(
 def adversarial_scenarios(draw, d: int | None = None, max_T: int = 40) -> dict[str, Any]:
     """Scenario JSON within the paper's hypotheses as printed (no self; eq. ``eq:neighbor``
     n_f (d+1) < |N_i^in|; repeated reachability), with Byzantine agents placed anywhere, on the
-    complete graph or an explicit edge-level graph sequence; parameters over their admissible
+    complete graph or an explicit edge-level graph sequence, following one of the built-in recipes
+    or the parametrized ``linear`` family; parameters over their admissible
     range: υ ∈ (0, 1), γ_l ∈ (1 - υ, 1), γ_m ∈ [γ_l, 1), λ > 0, β any non-empty subset."""
     d = draw(st.sampled_from([2, 2, 2, 3])) if d is None else d
     nb = draw(st.integers(d + 2, 8))
@@ -156,7 +157,7 @@ def adversarial_scenarios(draw, d: int | None = None, max_T: int = 40) -> dict[s
     x0 = draw(initial_states(nb, d))
     kind = draw(
         st.sampled_from(
-            ["fixed", "uniform_box", "equivocate", "adaptive_target", "adaptive_outward"]
+            ["fixed", "uniform_box", "equivocate", "adaptive_target", "adaptive_outward", "linear"]
         )
     )
     vec = st.lists(_far, min_size=d, max_size=d)
@@ -170,6 +171,12 @@ def adversarial_scenarios(draw, d: int | None = None, max_T: int = 40) -> dict[s
         strat = {"kind": kind, "points": draw(st.lists(vec, min_size=1, max_size=3))}
     elif kind == "adaptive_target":
         strat = {"kind": kind, "target": draw(vec), "factor": draw(st.floats(0.5, 5.0))}
+    elif kind == "linear":
+        # the parametrized family of ppadrc.faults, in the paper's threat model (it observes the
+        # transmitted noisy states, G(t), its own past messages and its own randomness)
+        from ..adversary.strategies import linear_strategies
+
+        strat = draw(linear_strategies(d=d, max_rows=2, observes=("transmitted",)))
     else:
         strat = {"kind": kind, "factor": draw(st.floats(1.0, 10.0))}
     ups = draw(st.one_of(st.sampled_from([0.6, 0.75, 0.9]), st.floats(0.05, 0.999)))
