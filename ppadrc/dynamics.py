@@ -558,7 +558,7 @@ def engine(sc: Scenario) -> str:
     return "kernel" if KERNEL_ALGORITHM.get(sc.dimension) == sc.centerpoint else "generic"
 
 
-def _check_supported(sc: Scenario) -> None:
+def check_supported(sc: Scenario) -> None:
     """The (d, centerpoint) pair can run: a registered algorithm supporting d, d <= 10, and a
     checkable depth (exact in d <= 4; in d >= 5 only an algorithm whose certificate proves its
     depth, ``tverberg``). ParameterError naming ``centerpoint`` (or ``dimension``)."""
@@ -769,7 +769,7 @@ def _run_one(sc: Scenario, inputs: RunInputs, record_every: int, run: int):
 
 def run(sc: Scenario, seed: int = 0, run_index: int = 0, *, record_every: int = 1) -> Transcript:
     """One run of Algorithm 1 with full (or thinned) transcript. Pure in (scenario, seed, run)."""
-    _check_supported(sc)
+    check_supported(sc)
     if isinstance(record_every, bool) or not isinstance(record_every, int) or record_every < 1:
         raise ParameterError("record_every", f"must be an int >= 1; got {record_every!r}")
     inputs = build_run_inputs(sc, seed, run_index)
@@ -799,7 +799,7 @@ def run_batch(sc: Scenario, seed: int, run_indices, *, check: bool = True, detai
     (R,) and ``low_depth``: int rows (run, t, i, depth, n_f, m), every (t, i) of these runs
     where a centerpoint's depth fell below n_f + 1 (n_f: faulty messages in the set;
     randomized algorithms only)."""
-    _check_supported(sc)
+    check_supported(sc)
     runs = [int(r) for r in np.atleast_1d(run_indices)]
     shared = None if graph_is_random(sc) else build_graphs(sc)
     if shared is not None and check:

@@ -282,13 +282,7 @@ def _validate_cell(index: int, params: dict[str, Any], data: dict[str, Any]) -> 
     label = ", ".join(f"{k}={json.dumps(v)}" for k, v in params.items())
     try:
         sc = Scenario.from_json(data)
-        alg = dynamics.KERNEL_ALGORITHM.get(sc.dimension)
-        if alg is None or sc.centerpoint != alg:
-            raise ParameterError(
-                "centerpoint" if alg is not None else "dimension",
-                f"the dynamics kernel runs {dynamics.KERNEL_ALGORITHM} (d -> algorithm); the "
-                f"scenario has d = {sc.dimension}, centerpoint {sc.centerpoint!r}",
-            )
+        dynamics.check_supported(sc)
         if not dynamics.graph_is_random(sc):
             dynamics.check_hypotheses(sc, dynamics.build_graphs(sc))
         return sc
