@@ -120,3 +120,66 @@ def test_rounded_vertex_on_gaussian_sets_matches_plain_search(seed):
     b = rounded_vertex(P, k, P.mean(axis=0), z)
     assert v is not None and b >= 0.0
     assert list(z) == [float(c) for c in v]
+
+
+def _exact_status(cons, T):
+    """0 = dependent normals or vertex outside D_k, 1 = vertex inside (exact integers)."""
+    sol = _certify._solve(cons, list(T), 3)
+    if sol is None:
+        return 0
+    D0, num = sol
+    return int(all(sum(a * v for a, v in zip(n, num)) >= beta * D0 for n, beta in cons))
+
+
+@settings(max_examples=scaled(30))
+@given(
+    base=st.lists(coord, min_size=3, max_size=3),
+    n_near=st.integers(5, 9),
+    offs=ulps,
+    outliers=st.lists(st.lists(coord, min_size=3, max_size=3), min_size=1, max_size=2),
+)
+def test_float_classifier_agrees_with_exact_verdicts(base, n_near, offs, outliers):
+    """Every system the float classifier decides (0 = outside / dependent, 1 = inside) has that
+    exact verdict; the distance lower bound never exceeds the exact squared distance."""
+    P = _cluster(base, n_near, offs, outliers)
+    k = (P.shape[0] + 3) // 4
+    X, H, shift = _to_ints(P, P[:n_near].mean(axis=0))
+    cons = constraints(X, k)
+    if not cons:
+        return
+    order = list(range(len(cons)))
+    flt = _certify._FloatCons(cons, [int(h) for h in H])
+    for T in _certify._pool_systems(order):
+        if T.shape[0] == 0:
+            continue
+        status, lb = flt.classify(T)
+        for t in range(T.shape[0]):
+            if status[t] != 2:
+                assert status[t] == _exact_status(cons, T[t].tolist())
+            sol = _certify._solve(cons, T[t].tolist(), 3)
+            if sol is not None:
+                D0, num = sol
+                dd = sum((Fraction(x, D0) - h) ** 2 for x, h in zip(num, H))
+                assert Fraction(float(lb[t])) <= dd
+
+
+def test_pool_systems_are_the_plain_enumeration():
+    """``_pool_systems`` lists the systems of the plain search's two pools in its order, cut at
+    MAX_SYSTEMS (pool 2 without the systems already tried in pool 1)."""
+    for c in (3, 5, 12, 13, 30, 60):
+        order = list(np.random.default_rng(c).permutation(c))
+        tried, expect, budget = set(), [], _certify.MAX_SYSTEMS
+        for pool in (order[: _certify._NEAREST[3]], order):
+            sysp = []
+            for T in itertools.combinations(pool, 3):
+                key = tuple(sorted(T))
+                if key in tried:
+                    continue
+                tried.add(key)
+                budget -= 1
+                if budget < 0:
+                    break
+                sysp.append(list(T))
+            expect.append(sysp)
+        got = _certify._pool_systems(order)
+        assert [g.tolist() for g in got] == expect

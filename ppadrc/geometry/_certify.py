@@ -172,13 +172,80 @@ class _FloatCons:
             return
         self.Na = np.abs(self.N)
         self.ba = np.abs(self.b)
+        self.NT = np.ascontiguousarray(self.N.T)
+        self.NaT = np.ascontiguousarray(self.Na.T)
+        big = 2**53
+        self.small = np.array(
+            [
+                max(abs(a) for a in n) < big
+                and abs(beta - sum(a * o for a, o in zip(n, origin))) < big
+                for n, beta in cons
+            ],
+            dtype=bool,
+        )
 
-    def maybe_inside(self, systems) -> np.ndarray | None:
-        if self.N is None or not systems:
-            return None
-        T = np.array(systems, dtype=np.int64).reshape(-1, 3)
-        keep = np.ones(T.shape[0], dtype=bool)
+    def classify(self, T: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Per system (rows of T, constraint indices): 0 = its vertex provably violates a
+        constraint or its normals are provably dependent (the exact search skips it), 1 = its
+        normals are provably independent and its vertex provably satisfies every constraint
+        (inside D_k), 2 = undecided (exact test). A sign is proved when the float value exceeds
+        the error bound C * |.|-expression, or when the value is computed exactly: all entries
+        are integers below 2**53 (``small``) and the |.|-expression, which bounds every partial
+        sum and product, is <= 2**52, so no operation rounds.
+
+        Also returns lb: per system a lower bound on the squared distance |num/D0 - o|^2 from its
+        vertex to the origin o of the translated copies (0 when unknown): |num_j| and |D0|
+        are known within C * numa_j and C * D0a, the division, squares and sum round a few
+        times (covered by the factor 1 - 2**-48)."""
+        status = np.full(T.shape[0], 2, dtype=np.int8)
+        lb = np.zeros(T.shape[0])
+        if self.N is None:
+            return status, lb
         C = self._C
+        lim = 2.0**52
+        NT, NaT, bb, ba, small = self.NT, self.NaT, self.b, self.ba, self.small
+        with np.errstate(all="ignore"):
+            for lo in range(0, T.shape[0], self._CHUNK):
+                t = T[lo : lo + self._CHUNK]
+                i0, i1, i2 = t[:, 0], t[:, 1], t[:, 2]
+                n0, n1, n2 = self.N[i0], self.N[i1], self.N[i2]
+                a0, a1, a2 = self.Na[i0], self.Na[i1], self.Na[i2]
+                sm = small[i0] & small[i1] & small[i2]
+                c12, c20, c01 = _cross(n1, n2), _cross(n2, n0), _cross(n0, n1)
+                q12, q20, q01 = _abs_cross(a1, a2), _abs_cross(a2, a0), _abs_cross(a0, a1)
+                D0 = np.einsum("ij,ij->i", n0, c12)
+                D0a = np.einsum("ij,ij->i", a0, q12)
+                num = bb[i0, None] * c12 + bb[i1, None] * c20 + bb[i2, None] * c01
+                numa = ba[i0, None] * q12 + ba[i1, None] * q20 + ba[i2, None] * q01
+                sg = np.sign(D0)
+                D0s = np.abs(D0)
+                sure = D0s > C * D0a
+                dep = sm & (D0a <= lim) & (D0 == 0.0)
+                # G = sign(D0) (n . num - beta D0) per constraint (columns); sign flips are exact
+                G = (num * sg[:, None]) @ NT
+                G -= np.multiply.outer(D0s, bb)
+                Ga = numa @ NaT
+                Ga += np.multiply.outer(D0a, ba)
+                thr = Ga * C
+                # a row sum of non-negative terms is finite only if every term is
+                live = sure & np.isfinite(Ga.sum(axis=1))
+                viol = live & (G < -thr).any(axis=1)
+                st = np.full(t.shape[0], 2, dtype=np.int8)
+                r = np.flatnonzero(live & ~viol)
+                if r.size:
+                    Gr = G[r]
+                    ex = (sm[r, None] & small[None, :]) & (Ga[r] <= lim)
+                    ok = ((Gr > thr[r]) | (ex & (Gr >= 0.0))).all(axis=1)
+                    st[r[ok]] = 1
+                st[viol | dep] = 0
+                status[lo : lo + self._CHUNK] = st
+                y = np.maximum(np.abs(num) - C * numa, 0.0) / (D0s + C * D0a)[:, None]
+                lbt = np.einsum("ij,ij->i", y, y) * (1.0 - 2.0**-48)
+                lbt[~(sure & np.isfinite(lbt))] = 0.0
+                lb[lo : lo + self._CHUNK] = lbt
+        return status, lb
+        C = self._C
+        lim = 2.0**52
         with np.errstate(all="ignore"):
             for lo in range(0, T.shape[0], self._CHUNK):
                 t = T[lo : lo + self._CHUNK]
@@ -186,6 +253,7 @@ class _FloatCons:
                 a0, a1, a2 = self.Na[t[:, 0]], self.Na[t[:, 1]], self.Na[t[:, 2]]
                 b0, b1, b2 = self.b[t[:, 0]], self.b[t[:, 1]], self.b[t[:, 2]]
                 e0, e1, e2 = self.ba[t[:, 0]], self.ba[t[:, 1]], self.ba[t[:, 2]]
+                sm = self.small[t[:, 0]] & self.small[t[:, 1]] & self.small[t[:, 2]]
                 c12, c20, c01 = np.cross(n1, n2), np.cross(n2, n0), np.cross(n0, n1)
                 q12, q20, q01 = _abs_cross(a1, a2), _abs_cross(a2, a0), _abs_cross(a0, a1)
                 D0 = np.einsum("ij,ij->i", n0, c12)
@@ -194,11 +262,36 @@ class _FloatCons:
                 numa = e0[:, None] * q12 + e1[:, None] * q20 + e2[:, None] * q01
                 sg = np.sign(D0)
                 sure = np.abs(D0) > C * D0a
+                dep = sm & (D0a <= lim) & (D0 == 0.0)
                 G = (num @ self.N.T - D0[:, None] * self.b[None, :]) * sg[:, None]
                 Ga = numa @ self.Na.T + D0a[:, None] * self.ba[None, :]
-                viol = np.any(G < -C * Ga, axis=1) & sure & np.isfinite(Ga).all(axis=1)
-                keep[lo : lo + self._CHUNK] = ~viol
-        return keep
+                fin = np.isfinite(Ga).all(axis=1)
+                exact = (sm[:, None] & self.small[None, :]) & (Ga <= lim)
+                viol = np.any(G < -C * Ga, axis=1) & sure & fin
+                ok = np.all((G > C * Ga) | (exact & (G >= 0.0)), axis=1) & sure & fin
+                st = np.where(ok, 1, 2).astype(np.int8)
+                st[viol | dep] = 0
+                status[lo : lo + self._CHUNK] = st
+                y = np.maximum(np.abs(num) - C * numa, 0.0) / (np.abs(D0) + C * D0a)[:, None]
+                lbt = np.einsum("ij,ij->i", y, y) * (1.0 - 2.0**-48)
+                lbt[~(sure & np.isfinite(lbt))] = 0.0
+                lb[lo : lo + self._CHUNK] = lbt
+        return status, lb
+
+    def maybe_inside(self, systems) -> np.ndarray | None:
+        """Systems (tuples of 3 constraint indices) not proved outside / dependent."""
+        if self.N is None or not systems:
+            return None
+        return self.classify(np.array(systems, dtype=np.int64).reshape(-1, 3))[0] != 0
+
+
+def _cross(a, b):
+    """Row-wise a x b (float, n x 3)."""
+    out = np.empty_like(a)
+    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return out
 
 
 def _abs_cross(a, b):
@@ -230,6 +323,8 @@ def region_vertex(P: np.ndarray, k: int, hint: np.ndarray) -> list[Fraction] | N
         return float(Fraction(r) ** 2 / (sum(a * a for a in n) << (2 * shift)))
 
     order = sorted(range(len(cons)), key=lambda i: dist(cons[i]))
+    if d == 3:
+        return _search3(cons, order, H, shift)
     tried: set[tuple[int, ...]] = set()
     best: tuple[Fraction, list[Fraction]] | None = None
     budget = MAX_SYSTEMS
@@ -237,9 +332,7 @@ def region_vertex(P: np.ndarray, k: int, hint: np.ndarray) -> list[Fraction] | N
     # move-to-front order (the constraint that rejected the last candidate is tried first):
     # the verdict of all(...) does not depend on the order, only its cost does
     check = list(cons)
-    flt = _FloatCons(cons, [math.floor(h) for h in H]) if d == 3 else None
     for pool in (order[: _NEAREST[d]], order):
-        systems = []
         for T in itertools.combinations(pool, d):
             key = tuple(sorted(T))
             if key in tried:
@@ -248,13 +341,6 @@ def region_vertex(P: np.ndarray, k: int, hint: np.ndarray) -> list[Fraction] | N
             budget -= 1
             if budget < 0:
                 break
-            systems.append(T)
-        # float pre-filter (d = 3): systems whose vertex provably violates a constraint, or
-        # whose normals are provably dependent... only "provably outside" ones are dropped
-        keep = flt.maybe_inside(systems) if flt is not None else None
-        for t, T in enumerate(systems):
-            if keep is not None and not keep[t]:
-                continue
             sol = _solve(cons, T, d)
             if sol is None:
                 continue
@@ -275,6 +361,96 @@ def region_vertex(P: np.ndarray, k: int, hint: np.ndarray) -> list[Fraction] | N
         if best is not None or budget < 0:
             break
     return None if best is None else best[1]
+
+
+def _pool_systems(order: list[int]) -> list[np.ndarray]:
+    """The systems of the two pools of ``region_vertex`` (d = 3) as arrays of constraint
+    indices, in the order the plain search tries them: pool 1 = the 3-subsets of the
+    ``_NEAREST[3]`` constraints nearest the hint (combinations of ``order[:p]``), pool 2 = the
+    3-subsets of all constraints not in pool 1 (combinations of ``order`` whose last position is
+    >= p), cut at the budget ``MAX_SYSTEMS`` (pool 1 never reaches it)."""
+    c = len(order)
+    p = min(_NEAREST[3], c)
+    perm = np.asarray(order, dtype=np.int64)
+    pool1 = np.array(list(itertools.combinations(range(p), 3)), dtype=np.int64).reshape(-1, 3)
+    need = MAX_SYSTEMS - pool1.shape[0]
+    parts = []
+    if c > p:
+        J, L = np.triu_indices(c, 1)
+        keep = L >= p
+        J, L = J[keep], L[keep]
+        for i in range(c - 2):
+            sel = J > i
+            if not sel.any():
+                continue
+            part = np.empty((int(sel.sum()), 3), dtype=np.int64)
+            part[:, 0] = i
+            part[:, 1] = J[sel]
+            part[:, 2] = L[sel]
+            parts.append(part[:need])
+            need -= parts[-1].shape[0]
+            if need <= 0:
+                break
+    pool2 = np.concatenate(parts) if parts else np.empty((0, 3), dtype=np.int64)
+    return [perm[pool1], perm[pool2]]
+
+
+def _search3(cons, order, H, shift):
+    """``region_vertex`` for d = 3: the same systems in the same order with the same result
+    (the inside vertex of least distance to the hint, the first such on ties), computed with
+    the float classifier of ``_FloatCons`` (systems proved outside or dependent are dropped,
+    systems proved inside skip the exact membership test) and integer distance comparisons:
+    |num/D0 - H|^2 = |num - D0 H|^2 / D0^2 with H an integer vector (``_to_ints``), compared by
+    cross-multiplication."""
+    flt = _FloatCons(cons, [math.floor(h) for h in H])
+    check = list(cons)
+    if any(h.denominator != 1 for h in H):  # _to_ints scales the hint to integers too
+        raise AssertionError("hint not integral after scaling")
+    Hi = [h.numerator for h in H]
+    best = None  # (S, D0^2, num, D0, index)
+    for T in _pool_systems(order):
+        if T.shape[0] == 0:
+            continue
+        status, lb = flt.classify(T)
+        cand = np.flatnonzero(status)
+        # candidates by increasing lower bound on the distance; stop once it exceeds the best
+        # exact distance (the result is the least (distance, index) over inside vertices)
+        cand = cand[np.argsort(lb[cand], kind="stable")]
+        for t in cand.tolist():
+            if best is not None:
+                a, q = float(lb[t]).as_integer_ratio()
+                if a * best[1] > best[0] * q:
+                    break
+            sol = _solve(cons, T[t].tolist(), 3)
+            if sol is None:
+                continue
+            D0, num = sol
+            if status[t] == 2:
+                inside = True
+                for pos, (n, beta) in enumerate(check):
+                    if n[0] * num[0] + n[1] * num[1] + n[2] * num[2] < beta * D0:
+                        inside = False
+                        if pos:
+                            check.insert(0, check.pop(pos))
+                        break
+                if not inside:
+                    continue
+            r0 = num[0] - D0 * Hi[0]
+            r1 = num[1] - D0 * Hi[1]
+            r2 = num[2] - D0 * Hi[2]
+            S = r0 * r0 + r1 * r1 + r2 * r2
+            D2 = D0 * D0
+            if best is None:
+                best = (S, D2, num, D0, t)
+                continue
+            lhs, rhs = S * best[1], best[0] * D2
+            if lhs < rhs or (lhs == rhs and t < best[4]):
+                best = (S, D2, num, D0, t)
+        if best is not None:
+            break
+    if best is None:
+        return None
+    return [Fraction(x, best[3] << shift) for x in best[2]]
 
 
 def rounded_vertex(P: np.ndarray, k: int, hint: np.ndarray, z: np.ndarray) -> float:
