@@ -47,8 +47,13 @@ def _to_ints(P: np.ndarray, hint: np.ndarray) -> tuple[list[list[int]], list[Fra
             den = v.as_integer_ratio()[1]
             shift = max(shift, den.bit_length() - 1)
     d = P.shape[1]
-    X = [[int(Fraction(float(c)) * (1 << shift)) for c in p] for p in P]
-    H = [Fraction(float(c)) * (1 << shift) for c in hint[:d]]
+
+    def scaled(c: float) -> int:  # c * 2**shift, exact: the denominator of c divides 2**shift
+        a, b = c.as_integer_ratio()
+        return a * ((1 << shift) // b)
+
+    X = [[scaled(float(c)) for c in p] for p in P]
+    H = [Fraction(scaled(float(c))) for c in hint[:d]]
     return X, H, shift
 
 
@@ -85,14 +90,25 @@ def constraints(X: list[list[int]], k: int) -> list[tuple[list[int], int]] | Non
         n = _normal(X, S)
         if not any(n):
             continue
-        beta = sum(a * b for a, b in zip(n, X[S[0]]))
         pos = neg = 0
-        for q in range(m):
-            t = sum(a * b for a, b in zip(n, X[q])) - beta
-            if t > 0:
-                pos += 1
-            elif t < 0:
-                neg += 1
+        if d == 3:
+            n0, n1, n2 = n
+            x = X[S[0]]
+            beta = n0 * x[0] + n1 * x[1] + n2 * x[2]
+            for x in X:
+                t = n0 * x[0] + n1 * x[1] + n2 * x[2] - beta
+                if t > 0:
+                    pos += 1
+                elif t < 0:
+                    neg += 1
+        else:
+            beta = sum(a * b for a, b in zip(n, X[S[0]]))
+            for q in range(m):
+                t = sum(a * b for a, b in zip(n, X[q])) - beta
+                if t > 0:
+                    pos += 1
+                elif t < 0:
+                    neg += 1
         if pos + neg == 0:
             continue
         full = True
@@ -317,10 +333,13 @@ def region_vertex(P: np.ndarray, k: int, hint: np.ndarray) -> list[Fraction] | N
     if not cons:
         return None
 
+    Hn = [h.numerator for h in H]  # integers (``_to_ints`` scales the hint too)
+
     def dist(c):  # squared distance (units of P) from the hint to the hyperplane, rounded
         n, beta = c
-        r = sum(a * h for a, h in zip(n, H)) - beta
-        return float(Fraction(r) ** 2 / (sum(a * a for a in n) << (2 * shift)))
+        r = sum(a * h for a, h in zip(n, Hn)) - beta
+        # int / int is correctly rounded, as float(Fraction(r**2, ...)) is
+        return (r * r) / (sum(a * a for a in n) << (2 * shift))
 
     order = sorted(range(len(cons)), key=lambda i: dist(cons[i]))
     if d == 3:
@@ -407,6 +426,9 @@ def _search3(cons, order, H, shift):
     if any(h.denominator != 1 for h in H):  # _to_ints scales the hint to integers too
         raise AssertionError("hint not integral after scaling")
     Hi = [h.numerator for h in H]
+    Ns = [n for n, _ in cons]
+    Bs = [beta for _, beta in cons]
+    crosses: dict[tuple[int, int], list[int]] = {}
     best = None  # (S, D0^2, num, D0, index)
     for T in _pool_systems(order):
         if T.shape[0] == 0:
@@ -421,10 +443,26 @@ def _search3(cons, order, H, shift):
                 a, q = float(lb[t]).as_integer_ratio()
                 if a * best[1] > best[0] * q:
                     break
-            sol = _solve(cons, T[t].tolist(), 3)
-            if sol is None:
+            j0, j1, j2 = T[t].tolist()
+            # _solve(cons, (j0, j1, j2), 3) with the cross products of constraint pairs cached
+            c12 = crosses.get((j1, j2))
+            if c12 is None:
+                c12 = crosses[(j1, j2)] = _cross_int(Ns[j1], Ns[j2])
+            n0 = Ns[j0]
+            D0 = n0[0] * c12[0] + n0[1] * c12[1] + n0[2] * c12[2]
+            if D0 == 0:
                 continue
-            D0, num = sol
+            c20 = crosses.get((j2, j0))
+            if c20 is None:
+                c20 = crosses[(j2, j0)] = _cross_int(Ns[j2], n0)
+            c01 = crosses.get((j0, j1))
+            if c01 is None:
+                c01 = crosses[(j0, j1)] = _cross_int(n0, Ns[j1])
+            b0, b1, b2 = Bs[j0], Bs[j1], Bs[j2]
+            num = [b0 * c12[i] + b1 * c20[i] + b2 * c01[i] for i in range(3)]
+            if D0 < 0:
+                D0 = -D0
+                num = [-v for v in num]
             if status[t] == 2:
                 inside = True
                 for pos, (n, beta) in enumerate(check):
