@@ -176,7 +176,7 @@ class _FloatCons:
     _C = 32.0 * 2.0**-53
     _CHUNK = 2048
 
-    def __init__(self, cons, origin):
+    def __init__(self, cons, origin, first=None):
         try:
             self.N = np.array([[float(a) for a in n] for n, _ in cons], dtype=np.float64)
             self.b = np.array(
@@ -188,8 +188,7 @@ class _FloatCons:
             return
         self.Na = np.abs(self.N)
         self.ba = np.abs(self.b)
-        self.NT = np.ascontiguousarray(self.N.T)
-        self.NaT = np.ascontiguousarray(self.Na.T)
+        self.first = np.asarray(first if first is not None else range(len(cons)))[:8]
         big = 2**53
         self.small = np.array(
             [
@@ -219,7 +218,10 @@ class _FloatCons:
             return status, lb
         C = self._C
         lim = 2.0**52
-        NT, NaT, bb, ba, small = self.NT, self.NaT, self.b, self.ba, self.small
+        bb, ba, small = self.b, self.ba, self.small
+        W = np.vstack([self.N.T, bb[None, :]])
+        Wa = np.vstack([self.Na.T, ba[None, :]])
+        W1, Wa1 = W[:, self.first], Wa[:, self.first]
         with np.errstate(all="ignore"):
             for lo in range(0, T.shape[0], self._CHUNK):
                 t = T[lo : lo + self._CHUNK]
@@ -237,22 +239,35 @@ class _FloatCons:
                 D0s = np.abs(D0)
                 sure = D0s > C * D0a
                 dep = sm & (D0a <= lim) & (D0 == 0.0)
-                # G = sign(D0) (n . num - beta D0) per constraint (columns); sign flips are exact
-                G = (num * sg[:, None]) @ NT
-                G -= np.multiply.outer(D0s, bb)
-                Ga = numa @ NaT
-                Ga += np.multiply.outer(D0a, ba)
-                thr = Ga * C
-                # a row sum of non-negative terms is finite only if every term is
-                live = sure & np.isfinite(Ga.sum(axis=1))
-                viol = live & (G < -thr).any(axis=1)
+                # G = sign(D0) (n . num - beta D0) per constraint (columns), as one product
+                # [sign(D0) num, -|D0|] @ [n; beta] (sign flips are exact); Ga likewise
+                A = np.empty((t.shape[0], 4))
+                A[:, :3] = num * sg[:, None]
+                A[:, 3] = -D0s
+                Aa = np.empty((t.shape[0], 4))
+                Aa[:, :3] = numa
+                Aa[:, 3] = D0a
+                # stage 1: the constraints nearest the hint reject most systems cheaply (a
+                # violation proved by one finite column is a proof whatever the others hold)
+                G1 = A @ W1
+                Ga1 = Aa @ Wa1
+                viol = sure & np.isfinite(Ga1.sum(axis=1)) & (G1 < -C * Ga1).any(axis=1)
                 st = np.full(t.shape[0], 2, dtype=np.int8)
-                r = np.flatnonzero(live & ~viol)
-                if r.size:
-                    Gr = G[r]
-                    ex = (sm[r, None] & small[None, :]) & (Ga[r] <= lim)
-                    ok = ((Gr > thr[r]) | (ex & (Gr >= 0.0))).all(axis=1)
-                    st[r[ok]] = 1
+                r2 = np.flatnonzero(sure & ~viol)
+                if r2.size:
+                    G = A[r2] @ W
+                    Ga = Aa[r2] @ Wa
+                    thr = Ga * C
+                    # a row sum of non-negative terms is finite only if every term is
+                    live = np.isfinite(Ga.sum(axis=1))
+                    v2 = live & (G < -thr).any(axis=1)
+                    viol[r2[v2]] = True
+                    r = np.flatnonzero(live & ~v2)
+                    if r.size:
+                        Gr = G[r]
+                        ex = (sm[r2[r], None] & small[None, :]) & (Ga[r] <= lim)
+                        ok = ((Gr > thr[r]) | (ex & (Gr >= 0.0))).all(axis=1)
+                        st[r2[r[ok]]] = 1
                 st[viol | dep] = 0
                 status[lo : lo + self._CHUNK] = st
                 y = np.maximum(np.abs(num) - C * numa, 0.0) / (D0s + C * D0a)[:, None]
@@ -421,7 +436,7 @@ def _search3(cons, order, H, shift):
     systems proved inside skip the exact membership test) and integer distance comparisons:
     |num/D0 - H|^2 = |num - D0 H|^2 / D0^2 with H an integer vector (``_to_ints``), compared by
     cross-multiplication."""
-    flt = _FloatCons(cons, [math.floor(h) for h in H])
+    flt = _FloatCons(cons, [math.floor(h) for h in H], order)
     check = list(cons)
     if any(h.denominator != 1 for h in H):  # _to_ints scales the hint to integers too
         raise AssertionError("hint not integral after scaling")
