@@ -17,6 +17,9 @@ intersection of d constraint hyperplanes with independent normals. Candidate ver
 intersections of d of the constraints nearest to a hint point (the float LP centre), then of all
 constraints (up to ``MAX_SYSTEMS`` systems); each is solved exactly (Cramer's rule over the
 integers) and tested exactly against every constraint. All arithmetic is exact (Python ints).
+In d = 3 a rigorous float classifier (``_FloatCons``) first settles the systems it can prove
+outside, dependent or inside, and the exact distances are compared as integers; the result is
+the same vertex as the plain search (least exact distance to the hint, first on ties).
 Returns None when X is not full-dimensional or no vertex was found within the budget.
 
 The numba side (``_rational_or_box``, called by the kernels through ``objmode``) falls back to
@@ -159,10 +162,14 @@ def _cross_int(a, b):
 
 
 class _FloatCons:
-    """Float copies of integer constraints (d = 3) for a rigorous pre-filter of candidate
-    vertices: a system is dropped only when its float evaluation proves that the vertex
-    violates some constraint (n . num - beta D0 < 0 with D0 > 0 beyond the error bound), so the
-    exact search sees every system that could be a vertex of D_k, in the same order.
+    """Float copies of integer constraints (d = 3) for a rigorous classifier of candidate
+    vertices (``classify``): a system is dropped only when its float evaluation proves that the
+    vertex violates some constraint (n . num - beta D0 < 0 with D0 > 0 beyond the error bound)
+    or, computed without rounding, that its normals are dependent (D0 = 0); it skips the exact
+    membership test only when the evaluation proves n . num - beta D0 >= 0 for every
+    constraint. The exact search thus reaches the same verdict on every system. ``first`` (the
+    constraints nearest the hint) are tested first, so most systems are rejected before the full
+    system x constraint matrix is formed for the rest.
 
     Error bound: every quantity is a polynomial of degree <= 4 in the constraint entries, each
     evaluated with at most 12 roundings along any path (entry conversion, products, sums), so
@@ -453,12 +460,15 @@ def _search3(cons, order, H, shift):
         # candidates by increasing lower bound on the distance; stop once it exceeds the best
         # exact distance (the result is the least (distance, index) over inside vertices)
         cand = cand[np.argsort(lb[cand], kind="stable")]
+        Tl = T.tolist()
+        st_l = status.tolist()
+        lb_l = lb.tolist()
         for t in cand.tolist():
             if best is not None:
-                a, q = float(lb[t]).as_integer_ratio()
+                a, q = lb_l[t].as_integer_ratio()
                 if a * best[1] > best[0] * q:
                     break
-            j0, j1, j2 = T[t].tolist()
+            j0, j1, j2 = Tl[t]
             # _solve(cons, (j0, j1, j2), 3) with the cross products of constraint pairs cached
             c12 = crosses.get((j1, j2))
             if c12 is None:
@@ -474,23 +484,25 @@ def _search3(cons, order, H, shift):
             if c01 is None:
                 c01 = crosses[(j0, j1)] = _cross_int(n0, Ns[j1])
             b0, b1, b2 = Bs[j0], Bs[j1], Bs[j2]
-            num = [b0 * c12[i] + b1 * c20[i] + b2 * c01[i] for i in range(3)]
+            x0 = b0 * c12[0] + b1 * c20[0] + b2 * c01[0]
+            x1 = b0 * c12[1] + b1 * c20[1] + b2 * c01[1]
+            x2 = b0 * c12[2] + b1 * c20[2] + b2 * c01[2]
             if D0 < 0:
-                D0 = -D0
-                num = [-v for v in num]
-            if status[t] == 2:
+                D0, x0, x1, x2 = -D0, -x0, -x1, -x2
+            num = [x0, x1, x2]
+            if st_l[t] == 2:
                 inside = True
                 for pos, (n, beta) in enumerate(check):
-                    if n[0] * num[0] + n[1] * num[1] + n[2] * num[2] < beta * D0:
+                    if n[0] * x0 + n[1] * x1 + n[2] * x2 < beta * D0:
                         inside = False
                         if pos:
                             check.insert(0, check.pop(pos))
                         break
                 if not inside:
                     continue
-            r0 = num[0] - D0 * Hi[0]
-            r1 = num[1] - D0 * Hi[1]
-            r2 = num[2] - D0 * Hi[2]
+            r0 = x0 - D0 * Hi[0]
+            r1 = x1 - D0 * Hi[1]
+            r2 = x2 - D0 * Hi[2]
             S = r0 * r0 + r1 * r1 + r2 * r2
             D2 = D0 * D0
             if best is None:
