@@ -15,7 +15,7 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
-from hypothesis import event, given, settings
+from hypothesis import Phase, event, given, settings
 from hypothesis import strategies as st
 
 from conftest import examples, scaled
@@ -177,7 +177,11 @@ def test_noise_free_runs_stay_in_the_normal_hull(d, alg):
     nb, nf, T = SIZES[d]
     heavy = d >= 4 or (alg == "exact" and d != 3) or alg == "tverberg"
 
-    @settings(max_examples=examples(0.1) if heavy else scaled(20))
+    # the pinned finding (strict xfail) needs its first failure, not a shrunk one: no shrinking
+    pinned = alg == "tverberg" and d in (3, 4)
+    phases = (Phase.explicit, Phase.reuse, Phase.generate) if pinned else tuple(Phase)
+
+    @settings(max_examples=examples(0.1) if heavy else scaled(20), phases=phases)
     @given(
         scenarios(
             d=d,
