@@ -5,8 +5,13 @@ cached kernel) into a fresh temporary directory, puts it first on ``PYTHONPATH``
 command there twice: cold (empty numba cache: everything compiles) and warm (the cache the cold
 run wrote). Prints one JSON object with both wall times, the command and the machine's load.
 
-Usage: ``python benchmarks/cold_start.py [--scenario paper-2d] [--runs N] [--workers W]``
-(defaults: the scenario's own runs, the CLI's default workers).
+With ``--prime "ARGS"`` the copy first runs ``ppadrc ARGS`` (timed separately, e.g.
+``--prime "verify"``, the README's first command after ``pip install``, or its paper-2d part
+``--prime "verify --claims T1-safety --profile tiny"``) and the "cold" figure is then the first
+simulate after it: it shows whether that command left the kernels compiled in the cache.
+
+Usage: ``python benchmarks/cold_start.py [--scenario paper-2d] [--runs N] [--workers W]
+[--prime ARGS]`` (defaults: the scenario's own runs, the CLI's default workers, no priming).
 """
 
 from __future__ import annotations
@@ -14,6 +19,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shlex
 import shutil
 import subprocess
 import sys
@@ -29,6 +35,7 @@ def main() -> None:
     ap.add_argument("--scenario", default="paper-2d")
     ap.add_argument("--runs", type=int, default=None)
     ap.add_argument("--workers", type=int, default=None)
+    ap.add_argument("--prime", default=None, help="ppadrc arguments run in the copy first")
     args = ap.parse_args()
     with tempfile.TemporaryDirectory(prefix="ppadrc-cold-") as tmp:
         tmp = Path(tmp)
@@ -56,6 +63,24 @@ def main() -> None:
         if args.workers is not None:
             cmd += ["--workers", str(args.workers)]
         result = {"command": " ".join(["ppadrc"] + cmd[3:]), "package_copy": str(tmp)}
+        if args.prime:
+            pcmd = [sys.executable, "-m", "ppadrc.cli"] + shlex.split(args.prime)
+            pcmd += ["--out", str(tmp / "out-prime")] if "--out" not in pcmd else []
+            t0 = time.perf_counter()
+            cpu0 = os.times()
+            proc = subprocess.run(pcmd, env=env, capture_output=True, text=True, cwd=tmp)
+            cpu1 = os.times()
+            result["prime"] = {
+                "command": " ".join(["ppadrc"] + pcmd[3:]),
+                "returncode": proc.returncode,
+                "wall_s": round(time.perf_counter() - t0, 2),
+                "cpu_children_s": round(
+                    (cpu1.children_user - cpu0.children_user)
+                    + (cpu1.children_system - cpu0.children_system),
+                    2,
+                ),
+                "cache_files_written": len(list((tmp / "ppadrc").rglob("*.nbi"))),
+            }
         for label in ("cold", "warm"):
             out = tmp / f"out-{label}"
             load = os.getloadavg()[0]

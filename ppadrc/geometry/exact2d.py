@@ -284,12 +284,12 @@ def centerpoint2d_full(px, py, m, k, ws, idx, ang, half, nl, nr, cert):
     fy = np.empty(m)
     cx, cy, es, w = _frame2(x, y, m, k, fx, fy)
     nv = _box(w, vx, vy)
-    nv = _clip_pass(x, y, fx, fy, m, k, nl, nr, True, vx, vy, wx, wy, fbuf, nv)
+    nv = _clip_pass(x, y, fx, fy, m, k, nl, nr, True, vx, vy, wx, wy, fbuf, nv, 0.0)
     qx, qy, dep = _try_polygon(x, y, k, vx, vy, nv, idx, ang, half, cx, cy, es)
     if dep >= k:
         return qx, qy, dep, 0.0
     nv = _box(w, vx, vy)
-    nv = _clip_pass(x, y, fx, fy, m, k, nl, nr, False, vx, vy, wx, wy, fbuf, nv)
+    nv = _clip_pass(x, y, fx, fy, m, k, nl, nr, False, vx, vy, wx, wy, fbuf, nv, 0.0)
     qx, qy, dep = _try_polygon(x, y, k, vx, vy, nv, idx, ang, half, cx, cy, es)
     if dep >= k:
         return qx, qy, dep, 0.0
