@@ -220,12 +220,15 @@ def test_d3_scenario_without_centerpoint_gets_an_actionable_error_or_the_right_d
         assert 'set "centerpoint": "exact"' in e["message"]
 
 
-def test_dynamics_names_the_kernel_algorithm():
+def test_dynamics_names_the_centerpoint_parameter():
+    """An algorithm that does not support the scenario's dimension is refused by name (every
+    registered algorithm valid for d runs: ``exact`` in d = 2 takes the generic path)."""
     from ppadrc import dynamics
 
     sc = load_scenario("paper-2d").replace(centerpoint="exact", iterations=2)
-    with pytest.raises(ParameterError, match='"centerpoint": "exact2d"') as exc:
-        dynamics.run(sc)
+    assert dynamics.engine(sc) == "generic"
+    with pytest.raises(ParameterError) as exc:
+        dynamics.run(load_scenario("paper-3d").replace(centerpoint="exact2d", iterations=2))
     assert exc.value.parameter == "centerpoint"
 
 
