@@ -18,13 +18,16 @@ from hypothesis import strategies as st
 from oracles import depth_3d_oracle
 
 from conftest import scaled
+from ppadrc.errors import DegenerateInputError
 from ppadrc.geometry.depth import (
     _CD3,
     _CF3,
+    _FAST_BOUND,
     _PERMS3,
     _PSIGNS3,
     _halfspace_depth_reference,
     _prepare,
+    _separator_bound,
     depth3d_one,
     halfspace_depth,
 )
@@ -139,3 +142,117 @@ def test_fast_larger_sets_match_reference(d, n, kind):
         P = _moment(d, rng.integers(-4, 5, size=n))
     qs = np.vstack([_queries(P), rng.normal(size=(3, d)) * 0.3])
     assert np.array_equal(halfspace_depth(P, qs), _halfspace_depth_reference(P, qs))
+
+
+# ----------------------------------------------------------------------------------------------
+# the separating-direction certificate (``_separator_bound``) and the capped search
+# ----------------------------------------------------------------------------------------------
+
+
+@st.composite
+def _outside_queries(draw, pts: np.ndarray) -> np.ndarray:
+    """Queries at and beyond the hull's boundary, where the certificate decides: far away, a
+    data point pushed outward from the mean by a drawn factor (tiny to large), a data point and
+    a facet-midpoint moved by one ulp in a drawn coordinate and direction."""
+    n, d = pts.shape
+    mean = pts.mean(axis=0)
+    span = float(np.abs(pts).max()) or 1.0
+    direc = np.array(draw(st.lists(_unit_floats, min_size=d, max_size=d)))
+    if not direc.any():
+        direc[0] = 1.0
+    i = draw(st.integers(0, n - 1))
+    j = draw(st.integers(0, n - 1))
+    t = draw(st.sampled_from([2.0**-40, 2.0**-20, 1e-3, 0.5, 3.0]))
+    c = draw(st.integers(0, d - 1))
+    toward = draw(st.sampled_from([-np.inf, np.inf]))
+    nudged = pts[i].copy()
+    mid = 0.5 * pts[i] + 0.5 * pts[j]
+    for q in (nudged, mid):  # one ulp of a non-zero coordinate (of 0 it would be subnormal)
+        cq = c if q[c] != 0.0 else int(np.argmax(np.abs(q)))
+        if q[cq] != 0.0:
+            q[cq] = np.nextafter(q[cq], toward)
+    return np.array([mean + 10.0 * span * direc, pts[i] + t * (pts[i] - mean), nudged, mid])
+
+
+def _scalable(pts: np.ndarray, qs: np.ndarray) -> np.ndarray:
+    """The finite queries that an exact common scaling with ``pts`` can hold (the others raise
+    ``DegenerateInputError`` by contract, tested elsewhere)."""
+    keep = []
+    for q in qs:
+        try:
+            _prepare(pts, q[None, :])
+        except DegenerateInputError:
+            continue
+        keep.append(q)
+    return np.array(keep).reshape(-1, pts.shape[1])
+
+
+_unit_floats = st.floats(-1.0, 1.0, allow_nan=False, allow_subnormal=False)
+
+
+@settings(max_examples=scaled(150))
+@given(st.data())
+def test_fast_outlying_queries_match_reference_every_family(data):
+    """Queries outside or on the hull (depth 0 or small): the certificate / capped search give
+    exactly the reference recursion's values (which uses neither), d = 3 and 4, every family;
+    in d = 3 also the Fraction oracle."""
+    d = data.draw(st.sampled_from([3, 4]))
+    kind = data.draw(st.sampled_from(KINDS))
+    pts = data.draw(point_sets(d=d, n_min=1, n_max=9 if d == 3 else 8, kind=kind))
+    qs = data.draw(_outside_queries(pts))
+    qs = _scalable(pts, qs[np.all(np.isfinite(qs), axis=1)])
+    got = halfspace_depth(pts, qs)
+    assert np.array_equal(got, _halfspace_depth_reference(pts, qs))
+    if d == 3:
+        assert list(got) == [depth_3d_oracle(pts, q) for q in qs]
+
+
+@settings(max_examples=scaled(150))
+@given(st.data())
+def test_separator_bound_is_an_upper_bound_for_any_budget(data):
+    """``_separator_bound``'s contract for every iteration budget (0 = the mean direction
+    only): its value is >= F(V) = depth - #{p = z} exactly (reference recursion), and 0 only
+    when the depth is #{p = z}."""
+    d = data.draw(st.sampled_from([3, 4]))
+    kind = data.draw(st.sampled_from(KINDS))
+    pts = data.draw(point_sets(d=d, n_min=1, n_max=9 if d == 3 else 8, kind=kind))
+    qs = np.vstack([data.draw(queries_for(pts)), data.draw(_outside_queries(pts))])
+    qs = _scalable(pts, qs[np.all(np.isfinite(qs), axis=1)])
+    iters = data.draw(st.sampled_from([0, 1, 3, 200]))
+    P, Q = _prepare(pts, qs)
+    ref = _halfspace_depth_reference(pts, qs)
+    n = P.shape[0]
+    for z, r in zip(Q, ref):
+        V = P - z
+        keep = np.any(P != z, axis=1)
+        C = np.flatnonzero(keep).astype(np.int64)
+        neq = n - C.size
+        ub = _separator_bound(
+            V, np.abs(V), C, C.size, _FAST_BOUND[d], iters, np.empty((n, d)), np.empty(d)
+        )
+        assert ub >= r - neq
+        assert 0 <= ub <= C.size
+
+
+def test_separator_certifies_clearly_outlying_gaussian_queries():
+    """On Gaussian points, queries well outside (the bench's depth-0 queries) are certified by
+    the direction search (ub = 0), and ub caps the depth of interior ones."""
+    rng = np.random.default_rng(3)
+    for d, n in ((3, 300), (4, 100)):
+        pts = rng.normal(size=(n, d))
+        far = rng.normal(size=(8, d))
+        far *= 6.0 / np.linalg.norm(far, axis=1, keepdims=True)
+        inner = rng.normal(size=(4, d)) * 0.3
+        qs = np.vstack([far, inner])
+        P, Q = _prepare(pts, qs)
+        ref = halfspace_depth(pts, qs)
+        C = np.arange(n, dtype=np.int64)
+        for k, (z, r) in enumerate(zip(Q, ref)):
+            V = P - z
+            ub = _separator_bound(
+                V, np.abs(V), C, n, _FAST_BOUND[d], 200, np.empty((n, d)), np.empty(d)
+            )
+            if k < 8:
+                assert r == 0 and ub == 0
+            else:
+                assert r > 0 and ub >= r

@@ -38,6 +38,8 @@ from ._scaling import SCALE_FAILED, pow2_exponent_with, scale_exact, scale_rows
 # filter constants of the fast path (see "d = 3, 4: ... fast path" below): the ``det_sign`` bound
 _FAST_BOUND = {3: (4.0 * 3 + 2.0 * 6 + 4.0) * 2.0**-53, 4: (4.0 * 4 + 2.0 * 24 + 4.0) * 2.0**-53}
 _UFLOW_F = 2.0**-1000
+# most iterations of the float search for a separating direction (``_separator_bound``)
+SEP_ITERS_MAX = 200
 
 
 def _prepare(points, queries) -> tuple[np.ndarray, np.ndarray]:
@@ -118,7 +120,8 @@ def _merge_sort2(idx, m, px, py, zx, zy, half):
         src, dst = dst, src
         width *= 2
     if src is not idx:
-        idx[:m] = src[:m]
+        for q in range(m):  # element copies: a slice assignment compiles a formatted error
+            idx[q] = src[q]
 
 
 @njit(cache=True)
@@ -162,8 +165,9 @@ def _merge_sort_keys(key, idx, m):
         src_i, dst_i = dst_i, src_i
         width *= 2
     if src_k is not key:
-        key[:m] = src_k[:m]
-        idx[:m] = src_i[:m]
+        for q in range(m):  # element copies: a slice assignment compiles a formatted error
+            key[q] = src_k[q]
+            idx[q] = src_i[q]
 
 
 @njit(cache=True)
@@ -989,13 +993,15 @@ def _normalize(Qb, r, d):
 
 
 @njit(cache=True)
-def _level3_fast(P, z, V, Va, C, nc, s, u, A, B, cf, cd, perms, psigns, bc, W, Wa, wk, cache):
-    """F over the 3-D subspace span(S)^⊥, S = {} (d = 3, s = 0) or {v_u} (d = 4, s = 1; rows
-    [:1] of A - B hold it); same value as ``_level3``."""
+def _level3_fast(P, z, V, Va, C, nc, s, u, A, B, cf, cd, perms, psigns, bc, W, Wa, wk, cache, cap):
+    """min(cap, F) over the 3-D subspace span(S)^⊥, S = {} (d = 3, s = 0) or {v_u} (d = 4,
+    s = 1; rows [:1] of A - B hold it); min(cap, value of ``_level3``). A sub-problem whose
+    parallel count min(#same, #opposite) is already >= the best value so far cannot lower it
+    and is skipped; the search stops at 0 (F >= 0)."""
     d = P.shape[1]
     if nc == 0:
         return 0
-    best = nc
+    best = min(nc, cap)
     done = np.zeros(nc, dtype=np.bool_)
     sub = np.empty(nc, dtype=np.int64)
     Qb = np.zeros((2, d))
@@ -1063,6 +1069,9 @@ def _level3_fast(P, z, V, Va, C, nc, s, u, A, B, cf, cd, perms, psigns, bc, W, W
             else:
                 sub[ns] = i
                 ns += 1
+        mpar = min(nsame, npar - nsame)
+        if mpar >= best:
+            continue
         _set_data_row(A, B, s, P, kk, z)
         # d = 4: the great circle of span(v_u, v_kk)^⊥ and the vectors off that plane are the
         # same for (u, kk) and (kk, u), so the circle's value is computed once per pair
@@ -1076,10 +1085,90 @@ def _level3_fast(P, z, V, Va, C, nc, s, u, A, B, cf, cd, perms, psigns, bc, W, W
             )
             if s == 1:
                 cache[lo, hi] = sw
-        v = min(nsame, npar - nsame) + sw
+        v = mpar + sw
         if v < best:
             best = v
+            if best == 0:
+                break
     return best
+
+
+@njit(cache=True)
+def _separator_bound(V, Va, C, nc, bc, iters, Wn, x):
+    """Exact upper bound on F(V) (V = the vectors V[C[:nc]]) from one float direction x:
+    the number of i whose sign x . v_i > 0 is not certified by the float filter. F(V) <= that
+    count (a generic direction near -x has every certified v_i on its negative side), so 0
+    proves F(V) = 0, i.e. z outside conv(X \\ {z}), and any value caps the recursion's search.
+
+    x is found in floating point (only its certificate matters): Gilbert's minimum-norm-point
+    iteration over the unit vectors w_i = v_i / |v_i| (Wn, work array), started at their mean,
+    stopped after ``iters`` steps or once x . w_i > 0 for every i. Certificate: the float value
+    of x . v_i (v_i = fl(p_i - z), as the recursion's filters use) errs from the exact
+    x . (p_i - z) by at most (gamma_d + 2u) sum_c |x_c| |v_c| + d 2**-1074 (u = 2**-53; the
+    difference, the d products and d - 1 sums); ``bc`` (>= 28u) times the float sum plus
+    2**-1000 is larger, so a value above it has the exact sign."""
+    d = V.shape[1]
+    if nc == 0:
+        return 0
+    for c in range(d):
+        x[c] = 0.0
+    for t in range(nc):
+        i = C[t]
+        mx = 0.0
+        for c in range(d):
+            mx = max(mx, Va[i, c])
+        nrm = 0.0
+        for c in range(d):
+            Wn[t, c] = V[i, c] / mx
+            nrm += Wn[t, c] * Wn[t, c]
+        nrm = np.sqrt(nrm)
+        for c in range(d):
+            Wn[t, c] /= nrm
+            x[c] += Wn[t, c]
+    for c in range(d):
+        x[c] /= nc
+    for _ in range(iters):
+        j = 0
+        gmin = np.inf
+        for t in range(nc):
+            g = 0.0
+            for c in range(d):
+                g += x[c] * Wn[t, c]
+            if g < gmin:
+                gmin = g
+                j = t
+        if gmin > 0.0:
+            break
+        # closest point to the origin on the segment [x, w_j]
+        xd = 0.0
+        dd = 0.0
+        for c in range(d):
+            dc = Wn[j, c] - x[c]
+            xd += x[c] * dc
+            dd += dc * dc
+        if not dd > 0.0:
+            break
+        lam = min(1.0, max(0.0, -xd / dd))
+        for c in range(d):
+            x[c] += lam * (Wn[j, c] - x[c])
+    mx = 0.0
+    for c in range(d):
+        mx = max(mx, abs(x[c]))
+    if not (mx > 0.0 and mx < np.inf):
+        return nc
+    for c in range(d):
+        x[c] /= mx
+    ub = 0
+    for t in range(nc):
+        i = C[t]
+        g = 0.0
+        ga = 0.0
+        for c in range(d):
+            g += x[c] * V[i, c]
+            ga += abs(x[c]) * Va[i, c]
+        if not g > bc * ga + _UFLOW_F:
+            ub += 1
+    return ub
 
 
 @njit(cache=True)
@@ -1112,6 +1201,8 @@ def _depth_nd_fast(P, Q, cf_top, cd_top, cf_3, cd_3, perms, psigns, bc):
     inP = np.empty(n, dtype=np.bool_)
     same = np.empty(n, dtype=np.bool_)
     sub = np.empty(n, dtype=np.int64)
+    Wn = np.empty((n, d))
+    xs = np.empty(d)
     for q in range(Q.shape[0]):
         z = Q[q].copy()
         nc = 0
@@ -1128,6 +1219,13 @@ def _depth_nd_fast(P, Q, cf_top, cd_top, cf_3, cd_3, perms, psigns, bc):
             else:
                 C[nc] = i
                 nc += 1
+        # exact upper bound from one direction (0: z outside the hull, no recursion); the
+        # iteration budget is a small fraction of the recursion's cost (~nc^2 / ~nc^3)
+        iters = min(SEP_ITERS_MAX, max(2, nc // 8 if d == 3 else nc))
+        ub = _separator_bound(V, Va, C, nc, bc, iters, Wn, xs)
+        if ub == 0:
+            out[q] = neq
+            continue
         if d == 3:
             cache = np.empty((1, 1), dtype=np.int64)
             f = _level3_fast(
@@ -1150,11 +1248,12 @@ def _depth_nd_fast(P, Q, cf_top, cd_top, cf_3, cd_3, perms, psigns, bc):
                 Wa,
                 wk,
                 cache,
+                ub,
             )
         else:
             cache = np.full((n, n), -1, dtype=np.int64)
             Cq = C[:nc].copy()
-            f = nc
+            f = min(nc, ub)
             done = np.zeros(nc, dtype=np.bool_)
             for k in range(nc):
                 if done[k]:
@@ -1172,8 +1271,11 @@ def _depth_nd_fast(P, Q, cf_top, cd_top, cf_3, cd_3, perms, psigns, bc):
                     else:
                         sub[ns] = Cq[t]
                         ns += 1
+                mpar = min(nsame, npar - nsame)
+                if mpar >= f:
+                    continue
                 _set_data_row(A, B, 0, P, Cq[k], z)
-                v = min(nsame, npar - nsame) + _level3_fast(
+                v = mpar + _level3_fast(
                     P,
                     z,
                     V,
@@ -1193,8 +1295,11 @@ def _depth_nd_fast(P, Q, cf_top, cd_top, cf_3, cd_3, perms, psigns, bc):
                     Wa,
                     wk,
                     cache,
+                    f - mpar,
                 )
                 if v < f:
                     f = v
+                    if f == 0:
+                        break
         out[q] = neq + f
     return out
