@@ -94,36 +94,47 @@ def _fr(v: float) -> Fraction:
     return Fraction(float(v))
 
 
-def _solve_columns(cols: list[list[Fraction]], rhs: list[Fraction]) -> list[Fraction] | None:
-    """The unique solution lambda of sum_j lambda_j cols[j] = rhs, or None when the columns are
-    dependent or the system is inconsistent (exact Gaussian elimination)."""
+def _to_ints(values) -> tuple[list[int], int]:
+    """Exact integers m_i and a shift e with values[i] == m_i * 2**-e (finite floats)."""
+    fr = [float(v).as_integer_ratio() for v in values]
+    e = max((den.bit_length() - 1 for _, den in fr), default=0)
+    return [num << (e - (den.bit_length() - 1)) for num, den in fr], e
+
+
+def _solve_columns(cols: list[list[int]], rhs: list[int]) -> list[Fraction] | None:
+    """The unique solution lambda of sum_j lambda_j cols[j] = rhs (integer entries), or None
+    when the columns are dependent or the system is inconsistent. Fraction-free (Bareiss)
+    elimination in integers, then an exact back substitution."""
     m, s = len(rhs), len(cols)
     a = [[cols[j][i] for j in range(s)] + [rhs[i]] for i in range(m)]
-    row = 0
-    piv = []
-    for c in range(s):
-        r = next((r for r in range(row, m) if a[r][c] != 0), None)
-        if r is None:
+    prev = 1
+    for k in range(s):
+        p = next((r for r in range(k, m) if a[r][k] != 0), None)
+        if p is None:
             return None  # dependent columns
-        a[row], a[r] = a[r], a[row]
-        inv = 1 / a[row][c]
-        a[row] = [v * inv for v in a[row]]
-        for r2 in range(m):
-            if r2 != row and a[r2][c] != 0:
-                f = a[r2][c]
-                a[r2] = [v - f * w for v, w in zip(a[r2], a[row])]
-        piv.append(c)
-        row += 1
-    if any(a[r][s] != 0 for r in range(row, m)):
+        a[k], a[p] = a[p], a[k]
+        akk = a[k][k]
+        for i in range(k + 1, m):
+            aik = a[i][k]
+            row_i, row_k = a[i], a[k]
+            for j in range(k + 1, s + 1):
+                row_i[j] = (row_i[j] * akk - aik * row_k[j]) // prev
+            row_i[k] = 0
+        prev = akk
+    if any(a[r][s] != 0 for r in range(s, m)):
         return None  # inconsistent
-    return [a[i][s] for i in range(s)]
+    lam: list[Fraction] = [Fraction(0)] * s
+    for k in range(s - 1, -1, -1):
+        acc = Fraction(a[k][s]) - sum((a[k][j] * lam[j] for j in range(k + 1, s)), Fraction(0))
+        lam[k] = acc / a[k][k]
+    return lam
 
 
-def _rank(cols: list[list[Fraction]]) -> int:
+def _rank(cols: list[list[int]]) -> int:
     if not cols:
         return 0
     m = len(cols[0])
-    a = [[cols[j][i] for j in range(len(cols))] for i in range(m)]
+    a = [[Fraction(cols[j][i]) for j in range(len(cols))] for i in range(m)]
     rank = 0
     for c in range(len(cols)):
         r = next((r for r in range(rank, m) if a[r][c] != 0), None)
@@ -151,9 +162,18 @@ def convex_combination(
     idx = [int(i) for i in support]
     if not idx:
         return None
-    qf = [_fr(v) for v in q]
-    cols = [[_fr(v) for v in points[i]] + [Fraction(1)] for i in idx]
-    rhs = qf + [Fraction(1)]
+    d = points.shape[1]
+    ints, e = _to_ints(np.concatenate([points[idx].ravel(), q]))
+    one = 1 << e  # the row sum lambda = 1, scaled like the coordinates
+    cols = [ints[k * d : (k + 1) * d] + [one] for k in range(len(idx))]
+    rhs = ints[len(idx) * d :] + [one]
+    if len(idx) <= d + 1:
+        lam = _solve_columns(cols, rhs)
+        if lam is not None:  # independent columns: the unique solution decides
+            if any(v < 0 for v in lam):
+                return None
+            keep = [(i, v) for i, v in zip(idx, lam) if v > 0]
+            return tuple(i for i, _ in keep), tuple(v for _, v in keep)
     r = _rank(cols)
     for tried, comb in enumerate(itertools.combinations(range(len(idx)), r)):
         if tried >= max_bases:
@@ -238,6 +258,26 @@ def _lp_simplex(A: np.ndarray, rows: np.ndarray) -> np.ndarray | None:
     return rows[sup]
 
 
+def _nnls_simplex(A: np.ndarray, rows: np.ndarray) -> np.ndarray | None:
+    """Support (indices into rows) of a non-negative least-squares solution of sum lambda = 1,
+    sum lambda A = 0 with residual ~ 0 (a candidate only: it is verified exactly), or None."""
+    from scipy.optimize import nnls
+
+    d = A.shape[1]
+    w = max(1.0, float(np.max(np.abs(A[rows])))) if rows.size else 1.0
+    M = np.vstack([A[rows].T, np.full((1, rows.size), w)])
+    b = np.zeros(d + 1)
+    b[d] = w
+    try:
+        lam, res = nnls(M, b)
+    except (ValueError, RuntimeError):
+        return None
+    sup = np.nonzero(lam > 0)[0]
+    if not res <= 1e-9 * w or sup.size == 0 or sup.size > d + 3:
+        return None
+    return rows[sup]
+
+
 def _lp_separator(A: np.ndarray, rows: np.ndarray) -> np.ndarray | None:
     """u maximising t subject to u.a_i + t <= 0 (i in rows), -1 <= u <= 1, t <= 1; u if t > 0."""
     from scipy.optimize import linprog
@@ -312,17 +352,24 @@ def _bracket_one(
         return Bracket(n, n, subsets, weights)
     upper, u = _upper(P, q, rng, n_random, steps)
     A = P - q
-    remaining = np.setdiff1d(np.arange(n), eq)
+    alive = np.ones(n, dtype=bool)
+    alive[eq] = False
+    remaining = np.nonzero(alive)[0]
+    sample = 12 * (d + 1)
     while len(subsets) < upper and remaining.size:
-        sup = _lp_simplex(A, remaining)
-        if sup is None:
-            break
-        cert = convex_combination(P, q, sup)
+        cert = None
+        if remaining.size > 2 * sample:  # a small LP on a random sample first
+            sup = _nnls_simplex(A, rng.choice(remaining, sample, replace=False))
+            cert = convex_combination(P, q, sup) if sup is not None else None
+        if cert is None:
+            sup = _lp_simplex(A, remaining)
+            cert = convex_combination(P, q, sup) if sup is not None else None
         if cert is None:
             break
         subsets.append(cert[0])
         weights.append(cert[1])
-        remaining = np.setdiff1d(remaining, np.asarray(cert[0]))
+        alive[list(cert[0])] = False
+        remaining = np.nonzero(alive)[0]
     br = Bracket(len(subsets), upper, subsets, weights, u, upper)
     if not br.exact and exact_budget > 0:
         _enumerate(P, q, A, br, exact_budget)
@@ -330,21 +377,22 @@ def _bracket_one(
 
 
 def _enumerate(P: np.ndarray, q: np.ndarray, A: np.ndarray, br: Bracket, budget: int) -> None:
-    """Raise br.lower / lower br.upper by the subset enumeration (module docstring), within
-    budget: only if sum_{k=lower}^{upper-1} C(n, k) <= budget."""
+    """Raise br.lower / lower br.upper by the subset enumeration (module docstring), level by
+    level k = lower, lower + 1, ...: level k runs only if its C(n, k) subsets fit in what is
+    left of ``budget``."""
     n = P.shape[0]
-    total = sum(math.comb(n, k) for k in range(br.lower, br.upper))
-    if total > budget:
-        return
     known = [frozenset(s) for s in br.subsets]
-    everyone = np.arange(n)
     for k in range(br.lower, br.upper):
+        if math.comb(n, k) > budget - br.enumerated_subsets:
+            return
         for R in itertools.combinations(range(n), k):
             br.enumerated_subsets += 1
             rs = frozenset(R)
             if any(not (s & rs) for s in known):
                 continue
-            rest = np.setdiff1d(everyone, np.asarray(R, dtype=np.int64))
+            keep = np.ones(n, dtype=bool)
+            keep[list(R)] = False
+            rest = np.nonzero(keep)[0]
             sup = _lp_simplex(A, rest)
             cert = convex_combination(P, q, sup) if sup is not None else None
             if cert is not None:
@@ -356,7 +404,8 @@ def _enumerate(P: np.ndarray, q: np.ndarray, A: np.ndarray, br: Bracket, budget:
                 if cnt != k:  # depth >= k is proved, so cnt < k would be a contradiction
                     raise RuntimeError(f"depth_bounds: inconsistent certificates ({cnt} < {k})")
                 br.upper, br.direction, br.upper_count = cnt, u, cnt
-                br.lower_method = "subset_enumeration"
+                if k > 0:
+                    br.lower_method = "subset_enumeration"
                 return  # every smaller R is settled: depth >= k, and this halfspace has <= k
             return  # neither certificate verified: keep the bracket proved so far
         br.lower = k + 1
