@@ -52,7 +52,7 @@ def test_spec_validation_names_the_parameter(kw, param):
 def test_spec_json_round_trip_and_unknown_field():
     spec = BenchSpec(algorithms=("exact2d",), dims=(2,), **TINY)
     data = json.loads(json.dumps(spec.to_json()))
-    assert data["schema"] == "ppadrc.bench_spec/v1"
+    assert data["schema"] == "ppadrc.bench_spec/v2"
     assert BenchSpec.from_json(data) == spec
     with pytest.raises(ParameterError) as exc:
         BenchSpec.from_json({**data, "bogus": 1})
@@ -113,7 +113,7 @@ def tiny_result():
 
 def test_run_is_deterministic_and_schema_complete(tiny_result):
     spec, res = tiny_result
-    assert res["schema"] == "ppadrc.bench/v1"
+    assert res["schema"] == "ppadrc.bench/v2"
     assert _stable(res) == _stable(run_bench(spec, progress=False))
     json.loads(json.dumps(res, allow_nan=False))
     assert len(res["cells"]) == 2 * 2 * 2
@@ -196,19 +196,69 @@ def test_call_timeout_is_recorded_and_skips_larger_n():
     assert second["status"] == "skipped" and "timeout" in second["skip_reason"]
 
 
-def test_depth_skipped_for_d6_with_reason():
+def test_d6_cells_get_certified_brackets_that_reverify():
+    from ppadrc.geometry.depth_bounds import depth_brackets, verify_bracket
+    from ppadrc.geometry.registry import centerpoint
+
     spec = BenchSpec(
         algorithms=("radon",),
         dims=(6,),
-        ns=(9,),
+        ns=(9, 40),
+        distributions=("gaussian",),
+        repeats=2,
+        crosscheck=(),
+        baseline=(),
+    )
+    res = run_bench(spec, progress=False)
+    assert res["schema"] == "ppadrc.bench/v2"
+    for c in res["cells"]:
+        dep = c["depth"]
+        assert c["status"] == "ok" and dep["method"] == "certified_bounds"
+        assert "d <= 4" in dep["exact_out_of_reach"]
+        assert c["check"]["status"] == "consistent"  # every lower bound >= g
+        assert dep["at_or_above_guarantee"] == dep["count"] == 2
+        lows, ups = [], []
+        for r in range(2):
+            pts = make_points("gaussian", c["n"], 6, spec.seed, r)
+            seed = algorithm_seed(spec.seed, "radon", "gaussian", 6, c["n"], r)
+            p = centerpoint(pts, "radon", rng=seed, verify=False).point
+            (b,) = depth_brackets(pts, p, seed=spec.seed, exact_budget=spec.bounds_exact_budget)
+            assert verify_bracket(pts, p, b)
+            lows.append(b.lower)
+            ups.append(b.upper)
+        assert dep["lower"]["min"] == min(lows) and dep["upper"]["min"] == min(ups)
+        assert dep["lower"]["min"] <= dep["upper"]["min"]
+
+
+def test_unsupported_dimension_is_not_applicable_not_skipped():
+    spec = BenchSpec(
+        algorithms=("exact2d", "median"),
+        dims=(1, 2),
+        ns=(5,),
         distributions=("gaussian",),
         repeats=1,
         crosscheck=(),
         baseline=(),
     )
-    (c,) = run_bench(spec, progress=False)["cells"]
-    assert c["status"] == "ok" and "d <= 4" in c["depth"]["skipped"]
-    assert c["check"]["status"] == "unchecked"
+    res = run_bench(spec, progress=False)
+    by = {(c["algorithm"], c["d"]): c for c in res["cells"]}
+    assert by[("exact2d", 1)]["status"] == "not_applicable"
+    assert by[("median", 2)]["status"] == "not_applicable"
+    assert "supports d in" in by[("median", 2)]["reason"]
+    assert by[("exact2d", 2)]["status"] == by[("median", 1)]["status"] == "ok"
+    assert "Not applicable" in to_markdown(res)
+    with pytest.raises(ParameterError) as exc:  # an algorithm with no requested d at all
+        validate(BenchSpec(algorithms=("median",), dims=(2, 3)))
+    assert exc.value.parameter == "d"
+
+
+def test_v1_spec_json_is_read_with_defaults():
+    data = BenchSpec(algorithms=("radon",), dims=(2,), **TINY).to_json()
+    data["schema"] = "ppadrc.bench_spec/v1"
+    for k in ("n_cap_algorithms", "bounds_exact_budget"):
+        data.pop(k)
+    spec = BenchSpec.from_json(data)
+    assert spec.bounds_exact_budget == BenchSpec().bounds_exact_budget
 
 
 # -- planted below-guarantee results ---------------------------------------------------------
@@ -260,6 +310,53 @@ def test_planted_shortfall_is_a_refuted_claim_with_report(tmp_path, probability)
     assert int(halfspace_depth(pts, pts[0])[0]) < cell["guarantee"]
     if probability is not None:
         assert 0 < rep["verdict"]["evidence"]["alpha"] < spec.alpha + 1e-15
+
+
+def test_planted_shortfall_in_d6_is_refuted_by_a_certified_upper_bound(tmp_path):
+    from ppadrc.claims.report import load_report
+    from ppadrc.geometry.depth_bounds import halfspace_count
+
+    fake = _fake("fake-first")
+    # moment-curve points are in convex position: the first one has depth 1 < ceil(n/7)
+    spec = BenchSpec(
+        algorithms=("fake-first",),
+        dims=(6,),
+        ns=(30,),
+        distributions=("moment",),
+        repeats=3,
+        crosscheck=(),
+        baseline=(),
+    )
+    res = run_bench(
+        spec, progress=False, extra_algorithms={"fake-first": fake}, reports_dir=str(tmp_path)
+    )
+    (cell,) = res["cells"]
+    assert cell["depth"]["method"] == "certified_bounds"
+    assert cell["depth"]["upper"]["min"] < cell["guarantee"]
+    assert cell["check"]["status"] == "refuted" and cell["check"]["certified_failures"] >= 1
+    rep = load_report(tmp_path / cell["check"]["report"].split("/", 1)[1])
+    assert rep["verdict"]["status"] == "refuted"
+    cert = rep["case"]["depth_certificate"]
+    pts = np.asarray(rep["case"]["points"])
+    q = np.asarray(cert["query"])
+    # the stored halfspace {x : u.(x - q) >= 0} holds only cert["count"] < g points (exact)
+    assert halfspace_count(pts, q, np.asarray(cert["u"])) == cert["count"] < cell["guarantee"]
+
+
+def test_bracket_checks_never_pass_undetermined_points():
+    from ppadrc.bench.guarantee import check_bracket
+
+    # deterministic: certified failure refutes; an open bracket across g is undetermined
+    assert check_bracket([3, 1], [5, 2], 3, None, None)[0] == "refuted"
+    status, ev = check_bracket([3, 2], [5, 4], 3, None, None)
+    assert status == "undetermined" and ev.details["undetermined"] == 1
+    assert check_bracket([3, 4], [9, 9], 3, None, None)[0] == "consistent"
+    # randomized, p = 0.5, alpha 1e-3, 10 calls: 10 certified failures refute; 10 undetermined
+    # points would refute only if they all failed: undetermined; 1 undetermined: consistent
+    assert check_bracket([0] * 10, [2] * 10, 3, 0.5, 0.001)[0] == "refuted"
+    assert check_bracket([0] * 10, [5] * 10, 3, 0.5, 0.001)[0] == "undetermined"
+    assert check_bracket([0] + [4] * 9, [5] * 10, 3, 0.5, 0.001)[0] == "consistent"
+    assert check_bracket([], [], 3, 0.5, 0.001)[0] == "unchecked"
 
 
 def test_binomial_check_does_not_refute_a_rate_within_the_claim():
@@ -336,7 +433,7 @@ def test_cli_tiny_run_writes_outputs(tmp_path, capsys):
     summary = json.loads(capsys.readouterr().out)
     assert summary["schema"] == "ppadrc.bench_summary/v1" and summary["refuted"] == []
     data = json.loads((out / "bench.json").read_text())
-    assert data["schema"] == "ppadrc.bench/v1" and len(data["cells"]) == 2
+    assert data["schema"] == "ppadrc.bench/v2" and len(data["cells"]) == 2
     assert (out / "bench.md").read_text().startswith("# ppadrc bench")
     pytest.importorskip("matplotlib")
     assert (out / "time_vs_n.png").stat().st_size > 0

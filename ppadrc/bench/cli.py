@@ -69,6 +69,7 @@ def spec_from_args(args: argparse.Namespace):
     if ns is not None:
         kw["ns"] = ns
         kw["n_cap"] = {}  # explicit sizes: no default-grid cap
+        kw["n_cap_algorithms"] = {}
     dists = _split(args.distributions, "distributions")
     if dists is not None:
         kw["distributions"] = dists
@@ -113,6 +114,22 @@ def cmd_bench(args: argparse.Namespace) -> dict[str, Any]:
         result["plots_note"] = plots_note
         return result
     cells = result["cells"]
+    ok = [c for c in cells if c["status"] == "ok"]
+    methods = {"exact": 0, "certified_bounds": 0, "all_exact_bounds": 0, "none": 0}
+    for c in ok:
+        dep = c.get("depth", {})
+        if not dep.get("count"):
+            methods["none"] += 1
+        elif dep["method"] == "exact":
+            methods["exact"] += 1
+        elif dep.get("exact") == dep["count"]:
+            methods["all_exact_bounds"] += 1
+        else:
+            methods["certified_bounds"] += 1
+    checks: dict[str, int] = {}
+    for c in ok:
+        st = c.get("check", {}).get("status", "unchecked")
+        checks[st] = checks.get(st, 0) + 1
     return {
         "schema": "ppadrc.bench_summary/v1",
         "written": written,
@@ -121,10 +138,14 @@ def cmd_bench(args: argparse.Namespace) -> dict[str, Any]:
         "cells": len(cells),
         "measured": sum(c["status"] == "ok" for c in cells),
         "skipped": sum(c["status"] == "skipped" for c in cells),
+        "not_applicable": sum(c["status"] == "not_applicable" for c in cells),
         "depth_checked": sum(
             c.get("check", {}).get("status") in ("consistent", "refuted") for c in cells
         ),
+        "depth_methods": methods,
+        "checks": checks,
         "refuted": result["guarantee_checks"]["refuted"],
+        "undetermined": result["guarantee_checks"]["undetermined"],
         "side_by_side": {
             "depth_vs_datadepth": [
                 {k: r.get(k) for k in ("d", "n", "queries", "status", "ratio", "reason")}
@@ -144,12 +165,16 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
     s = sub.add_parser(
         "bench",
-        help="benchmark centerpoint algorithms: time per call and achieved exact depth",
+        help="benchmark centerpoint algorithms: time per call and achieved depth (exact or "
+        "certified bracket)",
         description="Times every (algorithm, d, n, distribution) cell (median and IQR over "
-        "--repeats calls, warm-up apart), evaluates the exact depth of every returned point "
+        "--repeats calls, warm-up apart), evaluates the depth of every returned point "
         "against the declared guarantee g(n, d) and ceil(n/(d+1)), and measures side by side "
         "exact depth against data-depth (crosscheck extra) and the LP-per-call baseline against "
-        "batched exact2d. Writes OUT/bench.json (ppadrc.bench/v1), OUT/bench.md, "
+        "batched exact2d. Where the exact depth is out of reach (d > 4, or n > depth_max_n[d]) "
+        "every returned point gets a certified bracket lower <= depth <= upper; a point with "
+        "lower < g <= upper is undetermined, never passed. Writes OUT/bench.json "
+        "(ppadrc.bench/v2), OUT/bench.md, "
         "OUT/time_vs_n.png, OUT/depth_vs_n.png; a cell below its guarantee is a refuted claim "
         "with a ppadrc.report/v1 report in OUT/reports/.",
     )
@@ -159,7 +184,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         default=None,
         help="registry names, space- or comma-separated (default: all)",
     )
-    s.add_argument("--d", nargs="+", default=None, help="dimensions (default: 2 3 4 6)")
+    s.add_argument("--d", nargs="+", default=None, help="dimensions (default: 1 2 3 4 6)")
     s.add_argument("--n", nargs="+", default=None, help="set sizes (default: 10 100 1000 10000)")
     s.add_argument(
         "--distributions",

@@ -14,6 +14,18 @@ is a declared refusal, not a violation (as in ``ppadrc.claims.paper.DepthGuarant
   over the K randomized cells of the run whose depths were evaluated, so the probability of any
   false refutation in a run is at most α. margin = (1 - p) - lower bound.
 
+Cells beyond exact reach carry certified brackets lower <= depth <= upper
+(:mod:`ppadrc.bench.depth_eval`); :func:`check_bracket` uses them honestly:
+
+* a point is a **certified failure** if upper < g, **certified fine** if lower >= g, else
+  **undetermined**;
+* deterministic: refuted iff some certified failure; consistent iff every point is certified
+  fine; otherwise ``undetermined`` (counted and reported, never passed silently);
+* randomized: the binomial test runs twice, on the certified failures k_c alone and,
+  conservatively, on k_c + k_u (every undetermined point counted as a failure). Refuted iff the
+  certified failures alone refute; consistent iff even the conservative count does not refute;
+  otherwise ``undetermined``. Exact cells have k_u = 0 and reduce to the test above.
+
 A refuted cell becomes a ``ppadrc.report/v1`` report (:func:`report_for`), never only a number.
 """
 
@@ -31,40 +43,68 @@ from ..claims.stats import clopper_pearson_lower
 def check_cell(
     depths: list[int], guarantee: int, probability: float | None, alpha_cell: float | None
 ) -> tuple[str, Evidence | None]:
-    """(status, evidence) of a cell: 'refuted', 'consistent' or 'unchecked' (no depths)."""
-    trials = len(depths)
+    """(status, evidence) of a cell with exact depths: 'refuted', 'consistent' or 'unchecked'
+    (no depths)."""
+    return check_bracket(depths, depths, guarantee, probability, alpha_cell)
+
+
+def check_bracket(
+    lower: list[int],
+    upper: list[int],
+    guarantee: int,
+    probability: float | None,
+    alpha_cell: float | None,
+) -> tuple[str, Evidence | None]:
+    """(status, evidence) of a cell from certified brackets (module docstring): 'refuted',
+    'consistent', 'undetermined' or 'unchecked' (no depths)."""
+    trials = len(lower)
     if trials == 0:
         return "unchecked", None
-    fails = sum(int(v < guarantee) for v in depths)
-    worst = min(depths)
+    if len(upper) != trials:
+        raise ValueError("lower and upper must have the same length")
+    fails = sum(int(v < guarantee) for v in upper)  # certified failures
+    unknown = sum(int(lo < guarantee <= hi) for lo, hi in zip(lower, upper))
+    worst_hi, worst_lo = min(upper), min(lower)
+    exact = all(lo == hi for lo, hi in zip(lower, upper))
+    method = "exact Tukey depth" if exact else "certified depth brackets"
     if probability is None:
+        seen = (
+            {"min depth": worst_hi}
+            if exact
+            else {"min depth upper bound": worst_hi, "min depth lower bound": worst_lo}
+        )
         ev = Evidence(
-            {"min depth": worst},
-            {"min depth": worst},
+            seen,
+            dict(seen),
             {"g": guarantee},
-            float(worst - guarantee) if fails else 0.0,
-            "exact Tukey depth of every returned point (ppadrc bench)",
+            float(worst_hi - guarantee) if fails else 0.0,
+            f"{method} of every returned point (ppadrc bench)",
             0.0,
             trials,
-            {"failures": fails},
+            {"failures": fails, "undetermined": unknown},
         )
-        return ("refuted" if fails else "consistent"), ev
+        status = "refuted" if fails else ("undetermined" if unknown else "consistent")
+        return status, ev
     q = 1.0 - probability
     assert alpha_cell is not None
     lcb = clopper_pearson_lower(fails, trials, alpha_cell)
+    lcb_cons = clopper_pearson_lower(fails + unknown, trials, alpha_cell)
     p_value = float(stats.binom.sf(fails - 1, trials, q)) if fails else 1.0
     ev = Evidence(
-        {"failure rate": fails / trials, "min depth": worst},
-        {"lower": lcb, "p_value": p_value},
+        {"failure rate": fails / trials, "min depth upper bound": worst_hi},
+        {"lower": lcb, "p_value": p_value, "lower_if_undetermined_fail": lcb_cons},
         {"1-p": q},
         q - lcb,
-        "exact depth; exact binomial test (Clopper-Pearson lower bound of the failure rate), "
-        "Bonferroni over the run's randomized cells",
+        f"{method}; exact binomial test (Clopper-Pearson lower bound of the failure rate) on "
+        "the certified failures, and on certified + undetermined (conservative), Bonferroni "
+        "over the run's randomized cells",
         alpha_cell,
         trials,
-        {"failures": fails, "g": guarantee},
+        {"failures": fails, "undetermined": unknown, "g": guarantee},
     )
-    return ("refuted" if q - lcb < 0 else "consistent"), ev
+    if q - lcb < 0:
+        return "refuted", ev
+    return ("undetermined" if q - lcb_cons < 0 else "consistent"), ev
 
 
 class _CellClaim(Claim):
@@ -101,7 +141,9 @@ def report_for(
     from ..claims.report import make_report
 
     claim = _claim_for(alg)
-    reading = "ppadrc bench: exact Tukey depth of every point returned in the cell; " + (
+    how = cell.get("depth", {}).get("method", "exact")
+    what = "exact Tukey depth" if how == "exact" else "certified upper bound of the depth"
+    reading = f"ppadrc bench: {what} of every point returned in the cell; " + (
         "any shortfall refutes" if alg.probability is None else "exact binomial test"
     )
     verdict = Verdict(claim.id, "refuted", evidence, [], [], note=reading)
@@ -116,6 +158,8 @@ def report_for(
         "seed": worst_points["seed"],
         "trials": 1,
     }
+    if "certificate" in worst_points:
+        case["depth_certificate"] = worst_points["certificate"]
     return make_report(claim, verdict, case, {}, evidence.alpha, {"source": "ppadrc bench"})
 
 

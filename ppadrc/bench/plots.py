@@ -2,8 +2,10 @@
 
 * ``time_vs_n.png``: seconds per call against n on log–log axes, one line per (algorithm, d)
   on the fit distribution, the legend giving the fitted exponent beside the theoretical one.
-* ``depth_vs_n.png``: min achieved depth fraction against n per algorithm and d, with the
-  declared guarantee g(n, d)/n (dashed) and ceil(n/(d+1))/n (dotted).
+* ``depth_vs_n.png``: min achieved depth fraction against n per algorithm and d (min over the
+  distributions), with the declared guarantee g(n, d)/n (dashed) and ceil(n/(d+1))/n (dotted).
+  Where the depth is a certified bracket the marker is the lower end and a bar reaches the
+  upper end (min over the distributions of each end); exact depths have no bar.
 
 The theoretical exponent is read from the registry's ``complexity`` text
 (:func:`theoretical_exponent`): the power of n of its first O(...) term, with d substituted;
@@ -183,15 +185,33 @@ def write_plots(result: dict[str, Any], exponents: list[dict], out_dir: str) -> 
     for ax, d in zip(axes[0], dims):
         ns_all = sorted({c["n"] for c in result["cells"] if c["d"] == d})
         for name in result["algorithms"]:
-            rows = {}
+            rows: dict[int, tuple[float, float]] = {}
             for c in result["cells"]:
                 dep = c.get("depth", {})
-                if c["algorithm"] == name and c["d"] == d and dep.get("min_fraction") is not None:
-                    rows[c["n"]] = min(rows.get(c["n"], 1.0), dep["min_fraction"])
+                if c["algorithm"] != name or c["d"] != d or not dep.get("lower"):
+                    continue
+                lo, hi = dep["lower"]["min_fraction"], dep["upper"]["min_fraction"]
+                old = rows.get(c["n"], (1.0, 1.0))
+                rows[c["n"]] = (min(old[0], lo), min(old[1], hi))
             if not rows:
                 continue
             ns = sorted(rows)
-            (line,) = ax.semilogx(ns, [rows[n] for n in ns], marker="o", label=f"{name} min")
+            lo = np.array([rows[n][0] for n in ns])
+            hi = np.array([rows[n][1] for n in ns])
+            bracket = bool(np.any(hi > lo))
+            (line,) = ax.semilogx(
+                ns, lo, marker="o", label=f"{name} min" + (" (bar: certified bracket)" * bracket)
+            )
+            if bracket:
+                ax.errorbar(
+                    ns,
+                    lo,
+                    yerr=[np.zeros_like(lo), hi - lo],
+                    fmt="none",
+                    ecolor=line.get_color(),
+                    capsize=3,
+                    alpha=0.7,
+                )
             g_of = {
                 c["n"]: c["guarantee"] / c["n"]
                 for c in result["cells"]

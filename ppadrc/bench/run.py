@@ -2,20 +2,27 @@
 
 For each cell (n ascending within (algorithm, d, distribution)):
 
-1. skipped, with the reason, if the registry refuses (d not in ``dims``, n > ``max_n``, or the
-   algorithm raises ``ParameterError`` on the warm-up set, e.g. a cost limit inside it), or if a
-   smaller n of the same (algorithm, d, distribution) already took > ``max_call_seconds``;
+0. ``not_applicable`` if the registry refuses the dimension (d not in the algorithm's ``dims``):
+   not a cell of that algorithm;
+1. skipped, with the reason, if the registry refuses n (n > ``max_n``, or the algorithm raises
+   ``ParameterError`` on the warm-up set, e.g. a cost limit inside it), if n is above the
+   default grid's cap (``BenchSpec.cap``), or if a smaller n of the same (algorithm, d,
+   distribution) already took > ``max_call_seconds``;
 2. one warm-up call on its own set (numba compilation, caches), timed and reported separately;
 3. ``repeats`` timed calls (``time.perf_counter``), each on its own set with its own seed,
    stopped early (and said so) once they used repeats * max_call_seconds or one ran past
    ``call_timeout`` (interrupted, recorded as a timeout); a call raising
    ``DegenerateInputError`` is counted as a declared refusal and not in the time statistics;
-4. the exact depth of every returned point (unless ``depth_skip_reason``), min / median as
-   fractions of n beside g(n, d)/n (with its probability) and ceil(n/(d+1))/n;
+4. the depth of every returned point, exact (``halfspace_depth``) where affordable, else a
+   certified bracket lower <= depth <= upper (``depth_bounds``; ``depth.method`` says which),
+   min / median as fractions of n beside g(n, d)/n (with its probability) and ceil(n/(d+1))/n;
 5. batched throughput where the algorithm has ``compute_batch``;
 6. the guarantee check (:mod:`ppadrc.bench.guarantee`); a refuted cell gets a report.
 
-The result is JSON-able, schema ``ppadrc.bench/v1``.
+The result is JSON-able, schema ``ppadrc.bench/v2``: v1 extended by cell status
+``not_applicable``, ``depth.method`` / ``depth.lower`` / ``depth.upper`` / ``depth.exact``,
+check status ``undetermined`` and ``guarantee_checks.undetermined`` (exact cells keep every v1
+field).
 """
 
 from __future__ import annotations
@@ -30,12 +37,12 @@ import numpy as np
 
 from ..errors import DegenerateInputError, ParameterError
 from .cases import WARMUP, algorithm_seed, make_batch, make_points
-from .depth_eval import depth_skip_reason, depth_summary, exact_depths
-from .guarantee import check_cell, report_filename, report_for
+from .depth_eval import bracket_depths, depth_method, depth_summary, exact_depths
+from .guarantee import check_bracket, report_filename, report_for
 from .spec import BenchSpec, validate
 from .timing import CallTimeout, summarize_times, timed, timed_limited
 
-SCHEMA = "ppadrc.bench/v1"
+SCHEMA = "ppadrc.bench/v2"
 
 
 def _resolve(spec: BenchSpec, extra: dict[str, Any] | None) -> dict[str, Any]:
@@ -63,9 +70,13 @@ def _caller(alg: Any) -> Callable[[np.ndarray, int], np.ndarray]:
     return call
 
 
-def _refusal(alg: Any, n: int, d: int) -> str | None:
+def _not_applicable(alg: Any, d: int) -> str | None:
     if alg.dims is not None and d not in alg.dims:
         return f"registry: {alg.name!r} supports d in {list(alg.dims)}"
+    return None
+
+
+def _refusal(alg: Any, n: int, d: int) -> str | None:
     if alg.max_n is not None and n > alg.max_n:
         return f"registry: {alg.name!r} is limited to n <= {alg.max_n}"
     return None
@@ -113,7 +124,8 @@ def _batch(alg: Any, spec: BenchSpec, dist: str, n: int, d: int, per_call: float
 def run_cell(
     alg: Any, spec: BenchSpec, d: int, n: int, dist: str, first: bool = True
 ) -> tuple[dict[str, Any], dict[str, Any] | None, list[int]]:
-    """Measure one cell: (cell JSON, worst (points, seed) or None, all exact depths).
+    """Measure one cell: (cell JSON, worst (points, seed[, certificate]) or None, (lower, upper)
+    certified depth bounds of every returned point, equal where exact).
     ``first``: the first cell of (algorithm, d) in the run, whose warm-up may compile numba
     kernels and gets ``warmup_timeout``; later warm-ups get ``call_timeout``."""
     cell: dict[str, Any] = {"algorithm": alg.name, "d": d, "n": n, "distribution": dist}
@@ -127,7 +139,7 @@ def run_cell(
         _, cell["warmup_s"] = timed_limited(lambda: call(warm, 0), warm_limit)
     except ParameterError as exc:
         cell.update(status="skipped", skip_reason=f"algorithm refused: {exc}"[:300])
-        return cell, None, []
+        return cell, None, ([], [])
     except DegenerateInputError:
         cell["warmup_s"] = None  # declared refusal on the warm-up set; the repeats still run
     except CallTimeout:
@@ -137,7 +149,7 @@ def run_cell(
             timeouts=1,
             slowest_call_s=warm_limit,
         )
-        return cell, None, []
+        return cell, None, ([], [])
     times, sets, seeds, centres = [], [], [], []
     degenerate: list[str] = []
     budget = spec.repeats * spec.max_call_seconds
@@ -170,24 +182,45 @@ def run_cell(
     cell.update(status="ok", time=summarize_times(times), degenerate=len(degenerate))
     if degenerate:
         cell["degenerate_example"] = degenerate[0]
-    why = depth_skip_reason(spec, n, d)
-    depths: list[int] = []
+    method, why = depth_method(spec, n, d)
+    lower: list[int] = []
+    upper: list[int] = []
     worst = None
-    if why is None and centres:
-        depths, t_depth = timed(lambda: exact_depths(sets, centres))
+    if centres:
+        if method == "exact":
+            lower, t_depth = timed(lambda: exact_depths(sets, centres))
+            upper = lower
+            k = int(np.argmin(lower))
+            worst = {"points": sets[k].tolist(), "seed": seeds[k]}
+        else:
+            budget = spec.bounds_exact_budget
+            (lower, upper, brs), t_depth = timed(
+                lambda: bracket_depths(sets, centres, spec.seed, budget)
+            )
+            k = int(np.argmin(upper))
+            b = brs[k]
+            worst = {
+                "points": sets[k].tolist(),
+                "seed": seeds[k],
+                "certificate": {
+                    "query": np.asarray(centres[k]).tolist(),
+                    "halfspace": "{x : u.(x - query) >= 0}",
+                    "u": None if b.direction is None else np.asarray(b.direction).tolist(),
+                    "count": b.upper,
+                    "lower": b.lower,
+                },
+            }
         cell["depth_eval_s"] = t_depth
-        k = int(np.argmin(depths))
-        worst = {"points": sets[k].tolist(), "seed": seeds[k]}
-    cell["depth"] = depth_summary(depths, n, d, g)
-    if why is not None:
-        cell["depth"]["skipped"] = why
+    cell["depth"] = depth_summary(lower, n, d, g, upper, method, why)
+    if not centres:
+        cell["depth"]["skipped"] = "no returned point (every timed call raised or timed out)"
     batch, batch_depths = _batch(alg, spec, dist, n, d, cell["time"]["median_s"])
-    if why is not None:
+    if method != "exact":
         batch_depths = []  # the batch kernels' depths are exact, but keep one rule per cell
     cell["batch"] = batch
     if batch_depths:
         cell["batch"]["depth"] = depth_summary(batch_depths, n, d, g)
-    return cell, worst, depths + batch_depths
+    return cell, worst, (lower + batch_depths, upper + batch_depths)
 
 
 def run_bench(
@@ -226,7 +259,21 @@ def run_bench(
     for name, d, dist, n in grid:
         alg = algs[name]
         bar.set_postfix_str(f"{name} d={d} n={n} {dist}")
-        cap = spec.n_cap.get(d)
+        na = _not_applicable(alg, d)
+        if na is not None:
+            cells.append(
+                {
+                    "algorithm": name,
+                    "d": d,
+                    "n": n,
+                    "distribution": dist,
+                    "status": "not_applicable",
+                    "reason": na,
+                }
+            )
+            bar.update()
+            continue
+        cap = spec.cap(name, d)
         reason = (
             _refusal(alg, n, d)
             or too_slow.get((name, d, dist))
@@ -246,12 +293,12 @@ def run_bench(
             bar.update()
             continue
         t_cell = time.perf_counter()
-        cell, worst, depths = run_cell(alg, spec, d, n, dist, first=(name, d) not in seen)
+        cell, worst, bounds = run_cell(alg, spec, d, n, dist, first=(name, d) not in seen)
         seen.add((name, d))
         # everything of the cell: warm-up, repeats, depth evaluation, batch
         cell["cell_s"] = time.perf_counter() - t_cell
         cells.append(cell)
-        checks.append((alg, cell, worst, depths))
+        checks.append((alg, cell, worst, bounds))
         slowest = cell.get("slowest_call_s", 0.0)
         if slowest > spec.max_call_seconds:
             too_slow[(name, d, dist)] = (
@@ -260,14 +307,20 @@ def run_bench(
             )
         bar.update()
     # guarantee checks: Bonferroni over the randomized cells whose depths were evaluated
-    k_random = sum(1 for alg, _, _, dep in checks if alg.probability is not None and dep)
+    k_random = sum(1 for alg, _, _, b in checks if alg.probability is not None and b[0])
     alpha_cell = spec.alpha / k_random if k_random else None
-    refuted = []
-    for alg, cell, worst, depths in checks:
-        status, ev = check_cell(depths, cell["guarantee"], alg.probability, alpha_cell)
+    refuted, undetermined = [], []
+    for alg, cell, worst, (lower, upper) in checks:
+        status, ev = check_bracket(lower, upper, cell["guarantee"], alg.probability, alpha_cell)
         cell["check"] = {"status": status}
         if ev is not None:
             cell["check"].update(margin=ev.margin, alpha=ev.alpha, trials=ev.n)
+            cell["check"].update(
+                certified_failures=ev.details["failures"],
+                undetermined=ev.details["undetermined"],
+            )
+        if status == "undetermined":
+            undetermined.append(_cell_id(cell))
         if status == "refuted":
             rep = report_for(alg, cell, ev, worst, spec.to_json())
             fname = report_filename(cell)
@@ -296,11 +349,16 @@ def run_bench(
             "randomized_cells": k_random,
             "alpha_per_randomized_cell": alpha_cell,
             "refuted": [r["cell"] for r in refuted],
+            "undetermined": undetermined,
         },
         "refuted_reports": refuted,
         "wall_s": time.perf_counter() - t0,
         "machine": {"python": platform.python_version(), "processor": platform.machine()},
     }
+
+
+def _cell_id(cell: dict[str, Any]) -> str:
+    return f"{cell['algorithm']} d={cell['d']} n={cell['n']} {cell['distribution']}"
 
 
 def _describe(alg: Any) -> dict[str, Any]:

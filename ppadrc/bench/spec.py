@@ -9,8 +9,10 @@ Limits that keep a run bounded are data too, and each is reported when it skips 
 
 * ``depth_max_n[d]``: the largest n whose returned points get an exact depth evaluation
   (:func:`ppadrc.geometry.depth.halfspace_depth` costs O(n log n) per query in 2-D,
-  O(n^{d-1} log n) for d >= 3 and is implemented for d <= 4 only); larger cells are timed but
-  their depth is recorded as skipped, with this reason.
+  O(n^{d-1} log n) for d >= 3 and is implemented for d <= 4 only); every other cell gets a
+  certified bracket lower <= depth <= upper of each returned point instead
+  (:func:`ppadrc.geometry.depth_bounds.depth_brackets`, exact when the two meet; its subset
+  enumeration visits at most ``bounds_exact_budget`` subsets per point), with this reason.
 * ``max_call_seconds``: once one call of an algorithm took longer than this at some n, the
   larger n of the same (algorithm, d, distribution) are skipped (recorded, with the time that
   caused it); the timed repeats of a cell stop once they used repeats * max_call_seconds.
@@ -24,6 +26,10 @@ Limits that keep a run bounded are data too, and each is reported when it skips 
 
 * ``n_cap[d]``: the default grid's largest n per d (run time on this machine; ``--n`` on the
   command line clears it); larger cells are recorded as skipped with this reason.
+  ``n_cap_algorithms[name][d]`` overrides it for one algorithm (the cheap ones run further).
+
+A (algorithm, d) pair the registry refuses (d not in the algorithm's ``dims``) is not a cell of
+that algorithm: it is recorded as ``not_applicable``, not as skipped.
 
 These timing-dependent decisions only drop work, and every drop is recorded in the result.
 """
@@ -35,7 +41,9 @@ from typing import Any
 
 from ..errors import ParameterError
 
-SPEC_SCHEMA = "ppadrc.bench_spec/v1"
+SPEC_SCHEMA = "ppadrc.bench_spec/v2"
+#: accepted on input: v1 specs (no n_cap_algorithms / bounds_exact_budget) read with defaults
+SPEC_SCHEMAS = ("ppadrc.bench_spec/v1", SPEC_SCHEMA)
 
 DISTRIBUTIONS = (
     "gaussian",
@@ -52,6 +60,13 @@ DEFAULT_DEPTH_MAX_N = {1: 100_000, 2: 10_000, 3: 1_000, 4: 200}
 #: default grid's largest n per d (keeps ``ppadrc bench`` with defaults within its time budget)
 DEFAULT_N_CAP = {2: 10_000, 3: 1_000, 4: 100, 6: 1_000}
 
+#: per-algorithm overrides of n_cap for the cheap algorithms (about 0.1-1 s per call at 10^4)
+DEFAULT_N_CAP_ALGORITHMS = {
+    "median": {1: 10_000},
+    "radon": {3: 10_000, 4: 10_000, 6: 10_000},
+    "tverberg": {4: 1_000},
+}
+
 
 @dataclass(frozen=True)
 class BenchSpec:
@@ -66,7 +81,7 @@ class BenchSpec:
     """
 
     algorithms: tuple[str, ...] | None = None
-    dims: tuple[int, ...] = (2, 3, 4, 6)
+    dims: tuple[int, ...] = (1, 2, 3, 4, 6)
     ns: tuple[int, ...] = (10, 100, 1000, 10000)
     distributions: tuple[str, ...] = DISTRIBUTIONS
     repeats: int = 3
@@ -80,6 +95,10 @@ class BenchSpec:
     batch_seconds: float = 1.0
     depth_max_n: dict[int, int] = field(default_factory=lambda: dict(DEFAULT_DEPTH_MAX_N))
     n_cap: dict[int, int] = field(default_factory=lambda: dict(DEFAULT_N_CAP))
+    n_cap_algorithms: dict[str, dict[int, int]] = field(
+        default_factory=lambda: {k: dict(v) for k, v in DEFAULT_N_CAP_ALGORITHMS.items()}
+    )
+    bounds_exact_budget: int = 3000
     #: (d, n, queries) rows of the exact-depth comparison with data-depth
     crosscheck: tuple[tuple[int, int, int], ...] = ((2, 1000, 200), (3, 1000, 20), (4, 200, 5))
     #: (algorithm, d, n, sets) rows of the LP-per-call baseline against a batched kernel
@@ -90,6 +109,9 @@ class BenchSpec:
         out["schema"] = SPEC_SCHEMA
         out["depth_max_n"] = {str(k): v for k, v in self.depth_max_n.items()}
         out["n_cap"] = {str(k): v for k, v in self.n_cap.items()}
+        out["n_cap_algorithms"] = {
+            a: {str(k): v for k, v in m.items()} for a, m in self.n_cap_algorithms.items()
+        }
         for k in ("algorithms", "dims", "ns", "distributions"):
             if out[k] is not None:
                 out[k] = list(out[k])
@@ -103,8 +125,8 @@ class BenchSpec:
             raise ParameterError("spec", f"expected a JSON object; got {type(data).__name__}")
         data = dict(data)
         schema = data.pop("schema", SPEC_SCHEMA)
-        if schema != SPEC_SCHEMA:
-            raise ParameterError("spec", f"expected schema {SPEC_SCHEMA!r}; got {schema!r}")
+        if schema not in SPEC_SCHEMAS:
+            raise ParameterError("spec", f"expected schema in {SPEC_SCHEMAS}; got {schema!r}")
         known = set(cls.__dataclass_fields__)
         unknown = sorted(set(data) - known)
         if unknown:
@@ -126,7 +148,22 @@ class BenchSpec:
                     data[key] = {int(k): v for k, v in dm.items()}
                 except ValueError:
                     raise ParameterError(key, "keys must be integers d") from None
+        if "n_cap_algorithms" in data:
+            nca = data["n_cap_algorithms"]
+            if not isinstance(nca, dict) or not all(isinstance(m, dict) for m in nca.values()):
+                raise ParameterError("n_cap_algorithms", "expected an object {name: {d: n}}")
+            try:
+                data["n_cap_algorithms"] = {
+                    a: {int(k): v for k, v in m.items()} for a, m in nca.items()
+                }
+            except ValueError:
+                raise ParameterError("n_cap_algorithms", "keys must be integers d") from None
         return validate(cls(**data))
+
+    def cap(self, name: str, d: int) -> int | None:
+        """The default grid's largest n for (algorithm, d), or None (no cap)."""
+        over = self.n_cap_algorithms.get(name, {})
+        return over[d] if d in over else self.n_cap.get(d)
 
     def algorithm_names(self) -> tuple[str, ...]:
         from ..geometry.registry import algorithms
@@ -157,8 +194,9 @@ def _pos_int(v) -> bool:
 
 def validate(spec: BenchSpec, extra: dict[str, Any] | None = None) -> BenchSpec:
     """Check every field; ParameterError naming the field otherwise. Also checks that every
-    named algorithm exists and supports every requested d (a cell the registry refuses for
-    cost, e.g. n above ``max_n``, is skipped at run time instead, with the reason).
+    named algorithm exists and supports at least one requested d (pairs it does not support
+    are recorded as not applicable; a cell the registry refuses for cost, e.g. n above
+    ``max_n``, is skipped at run time instead, with the reason).
     ``extra``: algorithm objects by name that are not in the registry (tests)."""
     from ..geometry.registry import get_algorithm
 
@@ -185,7 +223,7 @@ def validate(spec: BenchSpec, extra: dict[str, Any] | None = None) -> BenchSpec:
                 except ParameterError as exc:
                     raise ParameterError("algorithms", str(exc).split(": ", 1)[-1]) from None
             bad = [d for d in dims if alg.dims is not None and d not in alg.dims]
-            if bad:
+            if bad and len(bad) == len(dims):
                 raise ParameterError(
                     "d", f"algorithm {name!r} supports d in {list(alg.dims)}; got d={bad}"
                 )
@@ -223,4 +261,16 @@ def validate(spec: BenchSpec, extra: dict[str, Any] | None = None) -> BenchSpec:
         for d, m in mapping.items():
             if isinstance(m, bool) or not isinstance(m, int) or m < 0:
                 raise ParameterError(key, f"d={d}: must be an integer >= 0; got {m!r}")
+    nca = spec.n_cap_algorithms
+    if not isinstance(nca, dict) or not all(isinstance(m, dict) for m in nca.values()):
+        raise ParameterError("n_cap_algorithms", "expected a mapping {name: {d: n}}")
+    for name, m in nca.items():
+        for d, v in m.items():
+            if isinstance(v, bool) or not isinstance(v, int) or v < 0:
+                raise ParameterError(
+                    "n_cap_algorithms", f"{name} d={d}: must be an integer >= 0; got {v!r}"
+                )
+    b = spec.bounds_exact_budget
+    if isinstance(b, bool) or not isinstance(b, int) or b < 0:
+        raise ParameterError("bounds_exact_budget", f"must be an integer >= 0; got {b!r}")
     return spec

@@ -19,37 +19,64 @@ def _time(t: dict[str, Any] | None) -> str:
     return f"{t['median_s']:.3g} ({t['iqr_s']:.2g})"
 
 
+def _depth_cell(dep: dict[str, Any], key: str) -> str:
+    """'0.451' (exact) or '[0.139, 0.451]' (certified bracket: lower and upper ends)."""
+    lo, hi = dep.get("lower"), dep.get("upper")
+    if not lo or not hi:
+        return "–"
+    a, b = lo[f"{key}_fraction"], hi[f"{key}_fraction"]
+    return _f(a) if a == b else f"[{_f(a)}, {_f(b)}]"
+
+
 def cell_rows(result: dict[str, Any]) -> list[str]:
     head = (
         "| algorithm | d | n | distribution | s/call median (IQR) | warm-up s | batched sets/s | "
-        "min depth/n | median depth/n | g/n (p) | ⌈n/(d+1)⌉/n | check |"
+        "depth | min depth/n | median depth/n | g/n (p) | ⌈n/(d+1)⌉/n | check |"
     )
-    lines = [head, "|" + "---|" * 12]
+    lines = [head, "|" + "---|" * 13]
+    na: dict[tuple[str, int], tuple[int, str]] = {}
     for c in result["cells"]:
+        if c["status"] == "not_applicable":
+            k = (c["algorithm"], c["d"])
+            na[k] = (na.get(k, (0, ""))[0] + 1, c["reason"])
+            continue
         if c["status"] == "skipped":
             lines.append(
                 f"| {c['algorithm']} | {c['d']} | {c['n']} | {c['distribution']} | skipped: "
-                f"{c['skip_reason']} | | | | | | | |"
+                f"{c['skip_reason']} | | | | | | | | |"
             )
             continue
         dep = c.get("depth", {})
         b = c.get("batch", {})
         p = c.get("guarantee_probability")
         g = f"{_f(dep.get('guarantee_fraction'))}" + (f" ({p})" if p is not None else "")
-        check = c.get("check", {}).get("status", "–")
+        chk = c.get("check", {})
+        check = chk.get("status", "–")
         if check == "refuted":
             check = f"**refuted** ({c['check']['report']})"
+        elif check == "undetermined":
+            check = f"undetermined ({chk.get('undetermined')} of {chk.get('trials')} points)"
         if dep.get("skipped"):
             check = f"unchecked: {dep['skipped']}"
         if c.get("degenerate"):
             check += f"; {c['degenerate']} declared DegenerateInputError"
+        method = dep.get("method", "–")
+        if method == "certified_bounds" and dep.get("count"):
+            if dep.get("exact") == dep["count"]:
+                method = "exact (bounds met)"
+            else:
+                method = f"bracket ({dep.get('exact', 0)}/{dep['count']} exact)"
         rate = _f(b.get("sets_per_s")) if b.get("status") == "ok" else "–"
         lines.append(
             f"| {c['algorithm']} | {c['d']} | {c['n']} | {c['distribution']} "
-            f"| {_time(c.get('time'))} | {_f(c.get('warmup_s'))} | {rate} "
-            f"| {_f(dep.get('min_fraction'))} | {_f(dep.get('median_fraction'))} | {g} "
+            f"| {_time(c.get('time'))} | {_f(c.get('warmup_s'))} | {rate} | {method} "
+            f"| {_depth_cell(dep, 'min')} | {_depth_cell(dep, 'median')} | {g} "
             f"| {_f(dep.get('centerpoint_fraction'))} | {check} |"
         )
+    if na:
+        lines += ["", "Not applicable (not cells of that algorithm):", ""]
+        for (name, d), (count, why) in sorted(na.items()):
+            lines.append(f"- {name}, d = {d}: {why} ({count} grid points)")
     return lines
 
 
@@ -61,7 +88,10 @@ def to_markdown(result: dict[str, Any], exponents: list[dict[str, Any]] | None =
         f"Schema `{result['schema']}`; seed {spec['seed']}, {spec['repeats']} repeats per cell; "
         f"wall time {result['wall_s']:.1f} s. Times are wall-clock seconds per call "
         "(time.perf_counter; median and interquartile range over the repeats, warm-up call "
-        "apart). Depths are exact Tukey depths of the returned points as fractions of n.",
+        "apart). Depths are Tukey depths of the returned points as fractions of n: exact "
+        "(halfspace_depth) where affordable, else a certified bracket [lower, upper] "
+        "(depth_bounds: disjoint simplices around the point, one exactly counted halfspace; "
+        "column 'depth' says which and how many points are exact).",
         "",
         "## Side by side",
         "",
@@ -104,11 +134,19 @@ def to_markdown(result: dict[str, Any], exponents: list[dict[str, Any]] | None =
         "",
         "## Guarantee checks",
         "",
-        f"Deterministic guarantees: any returned point below g(n, d) refutes (exact). Randomized: "
-        f"exact binomial test, α = {gc['alpha']} over the run, Bonferroni over "
-        f"{gc['randomized_cells']} cells (α = {_f(gc['alpha_per_randomized_cell'])} each).",
+        "Deterministic guarantees: a returned point whose depth is certified below g(n, d) "
+        "(exact depth, or upper bound < g) refutes; a point with lower < g <= upper is "
+        "undetermined. Randomized: exact binomial test on the certified failures and, "
+        "conservatively, on certified + undetermined ones (refuted only by certified failures, "
+        f"consistent only if the conservative count passes), α = {gc['alpha']} over the run, "
+        f"Bonferroni over {gc['randomized_cells']} cells "
+        f"(α = {_f(gc['alpha_per_randomized_cell'])} each).",
         "",
         ("Refuted cells: " + ", ".join(gc["refuted"])) if gc["refuted"] else "No cell refuted.",
+        "",
+        ("Undetermined cells: " + ", ".join(gc.get("undetermined", [])))
+        if gc.get("undetermined")
+        else "No cell undetermined.",
     ]
     if exponents:
         lines += [
