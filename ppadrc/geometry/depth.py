@@ -173,7 +173,7 @@ def _merge_sort_keys(key, idx, m):
 @njit(cache=True)
 def _depth2d_one(px, py, zx, zy, idx, ang, half):
     n = px.shape[0]
-    m = 0
+    m = np.int64(0)  # not the literal 0: numba would also compile callees for Literal[int](0)
     neq = 0
     for i in range(n):
         dx = px[i] - zx
@@ -628,7 +628,7 @@ def depth2d_one(P, zx, zy):
     e = pow2_exponent_with(P, m, Z[0])
     S = np.empty((m, 2))
     Zs = np.empty((1, 2))
-    if not (scale_rows(P, m, e, S) and scale_rows(Z, 1, e, Zs)):
+    if not (scale_rows(P, m, e, S) and scale_rows(Z, np.int64(1), e, Zs)):
         return SCALE_FAILED
     px = np.ascontiguousarray(S[:, 0])
     py = np.ascontiguousarray(S[:, 1])
@@ -672,6 +672,18 @@ def _sdet_exact(A, B, s1, P, a, b, z, perms, psigns):
     return det_sign(A, B, P.shape[1], perms, psigns)
 
 
+@njit(cache=True, inline="always")
+def _fdp(W, Wa, V, Va, a, b, d):
+    """(W_a . v_b, Wa_a . |v_b|) in floating point, summed left to right (d = 3, 4)."""
+    if d == 3:
+        det = W[a, 0] * V[b, 0] + W[a, 1] * V[b, 1] + W[a, 2] * V[b, 2]
+        perm = Wa[a, 0] * Va[b, 0] + Wa[a, 1] * Va[b, 1] + Wa[a, 2] * Va[b, 2]
+        return det, perm
+    det = W[a, 0] * V[b, 0] + W[a, 1] * V[b, 1] + W[a, 2] * V[b, 2] + W[a, 3] * V[b, 3]
+    perm = Wa[a, 0] * Va[b, 0] + Wa[a, 1] * Va[b, 1] + Wa[a, 2] * Va[b, 2] + Wa[a, 3] * Va[b, 3]
+    return det, perm
+
+
 @njit(cache=True)
 def _radix_sort_keys(key, order, m, buf, rbuf, cnt):
     """order[:m] := positions 0..m-1 sorted by key (values in [0, 4)) quantized to 32 bits (LSD
@@ -711,7 +723,7 @@ def _sweep_fast(P, z, V, Va, W, Wa, sub, ns, Qb, nq, vol, A, B, s1, perms, psign
     d = P.shape[1]
     if ns == 0:
         return 0
-    key, order, half, rep, pre, buf, rbuf, cnt = wk
+    key, order, half, rep, pre, buf, rbuf, cnt, gkey, gb = wk
     r0 = sub[0]
     e1 = V[r0].copy()
     for j in range(nq):
@@ -725,11 +737,7 @@ def _sweep_fast(P, z, V, Va, W, Wa, sub, ns, Qb, nq, vol, A, B, s1, perms, psign
     sref = 0
     for t in range(ns):
         i = sub[t]
-        det = 0.0
-        perm = 0.0
-        for c in range(d):
-            det += W[r0, c] * V[i, c]
-            perm += Wa[r0, c] * Va[i, c]
+        det, perm = _fdp(W, Wa, V, Va, r0, i, d)
         bnd = bc * perm + _UFLOW_F
         if det > bnd:
             h = 0
@@ -786,11 +794,7 @@ def _sweep_fast(P, z, V, Va, W, Wa, sub, ns, Qb, nq, vol, A, B, s1, perms, psign
             else:
                 ia = sub[order[t - 1]]
                 ib = sub[order[t]]
-                det = 0.0
-                perm = 0.0
-                for c in range(d):
-                    det += W[ia, c] * V[ib, c]
-                    perm += Wa[ia, c] * Va[ib, c]
+                det, perm = _fdp(W, Wa, V, Va, ia, ib, d)
                 bnd = bc * perm + _UFLOW_F
                 if det > bnd:
                     cm = -1
@@ -807,6 +811,7 @@ def _sweep_fast(P, z, V, Va, W, Wa, sub, ns, Qb, nq, vol, A, B, s1, perms, psign
                 size = 0
         if size == 0:
             rep[g] = sub[order[t]]
+            gkey[g] = key[order[t]]
         size += 1
     if not ok:  # exact merge sort, then group
         width = 1
@@ -824,11 +829,7 @@ def _sweep_fast(P, z, V, Va, W, Wa, sub, ns, Qb, nq, vol, A, B, s1, perms, psign
                     else:
                         ia = sub[order[b]]
                         ib = sub[order[a]]
-                        det = 0.0
-                        perm = 0.0
-                        for c in range(d):
-                            det += W[ia, c] * V[ib, c]
-                            perm += Wa[ia, c] * Va[ib, c]
+                        det, perm = _fdp(W, Wa, V, Va, ia, ib, d)
                         bnd = bc * perm + _UFLOW_F
                         if det > bnd:
                             cm = -1
@@ -863,11 +864,7 @@ def _sweep_fast(P, z, V, Va, W, Wa, sub, ns, Qb, nq, vol, A, B, s1, perms, psign
                 else:
                     ia = sub[order[t - 1]]
                     ib = sub[order[t]]
-                    det = 0.0
-                    perm = 0.0
-                    for c in range(d):
-                        det += W[ia, c] * V[ib, c]
-                        perm += Wa[ia, c] * Va[ib, c]
+                    det, perm = _fdp(W, Wa, V, Va, ia, ib, d)
                     bnd = bc * perm + _UFLOW_F
                     if det > bnd:
                         cm = -1
@@ -881,6 +878,7 @@ def _sweep_fast(P, z, V, Va, W, Wa, sub, ns, Qb, nq, vol, A, B, s1, perms, psign
                     size = 0
             if size == 0:
                 rep[g] = sub[order[t]]
+                gkey[g] = key[order[t]]
             size += 1
     pre[g + 1] = size
     ng = g + 1
@@ -888,34 +886,92 @@ def _sweep_fast(P, z, V, Va, W, Wa, sub, ns, Qb, nq, vol, A, B, s1, perms, psign
         pre[t + 1] += pre[t]
     for t in range(ng):
         pre[ng + t + 1] = pre[ng + t] + (pre[t + 1] - pre[t])
-    best = 0
+    best = _max_window(W, Wa, V, Va, rep, pre, gkey, gb, ng, bc, A, B, s1, P, z, perms, psigns)
+    return ns - best
+
+
+@njit(cache=True, inline="always")
+def _tpos(W, Wa, V, Va, rep, ng, a, b, bc, A, B, s1, P, z, perms, psigns):
+    """T(a, b): det[S', v_rep[a], v_rep[b mod ng]] > 0 (exact; float filter first)."""
+    ia = rep[a]
+    ib = rep[b - ng] if b >= ng else rep[b]
+    det, perm = _fdp(W, Wa, V, Va, ia, ib, P.shape[1])
+    bnd = bc * perm + _UFLOW_F
+    if det > bnd:
+        return True
+    if det < -bnd:
+        return False
+    return _sdet_exact(A, B, s1, P, ia, ib, z, perms, psigns) > 0
+
+
+@njit(cache=True)
+def _bstar(W, Wa, V, Va, rep, ng, a, g, lim, bc, A, B, s1, P, z, perms, psigns):
+    """b*(a) (see ``_max_window``) exactly, given b*(a) <= lim, walking from the guess g."""
+    b = min(max(g, a + 1), lim)
+    if b < lim and _tpos(W, Wa, V, Va, rep, ng, a, b, bc, A, B, s1, P, z, perms, psigns):
+        b += 1
+        while b < lim and _tpos(W, Wa, V, Va, rep, ng, a, b, bc, A, B, s1, P, z, perms, psigns):
+            b += 1
+        return b
+    while b - 1 > a and not _tpos(
+        W, Wa, V, Va, rep, ng, a, b - 1, bc, A, B, s1, P, z, perms, psigns
+    ):
+        b -= 1
+    return b
+
+
+@njit(cache=True)
+def _max_window(W, Wa, V, Va, rep, pre, gkey, gb, ng, bc, A, B, s1, P, z, perms, psigns):
+    """max_a w(a), the most vectors in an open half-circle that starts at a direction group.
+
+    rep[:ng] are the direction groups in exact angular order, pre the doubled prefix counts.
+    For a in [0, ng) and b in (a, a + ng) (positions mod ng), T(a, b) (``_tpos``) holds exactly
+    on a prefix b < b*(a) (the angles after a's increase through [0, 2π); groups are distinct
+    directions), w(a) = pre[b*(a)] - pre[a], and b*(a) is non-decreasing in a. So one false
+    T(a, c) proves b*(a') <= c for every a' <= a, and w(a') <= pre[min(c, a' + ng)] - pre[a'].
+    Exact result, few predicates: float guesses gb from the pre-sort keys gkey (key + 2 is the
+    antipode), the exact window at the best guess first, then a descending over the groups,
+    skipping every a whose certified bound cannot beat the best exact window so far and
+    computing the others exactly (``_bstar``), each new b*(a) or false T a new certificate."""
     b = 0
     for a in range(ng):
         if b < a + 1:
             b = a + 1
+        k2 = gkey[a] + 2.0
         while b < a + ng:
-            ia = rep[a]
-            ib = rep[b - ng] if b >= ng else rep[b]
-            det = 0.0
-            perm = 0.0
-            for c in range(d):
-                det += W[ia, c] * V[ib, c]
-                perm += Wa[ia, c] * Va[ib, c]
-            bnd = bc * perm + _UFLOW_F
-            if det > bnd:
-                sg = 1
-            elif det < -bnd:
-                sg = -1
-            else:
-                sg = _sdet_exact(A, B, s1, P, ia, ib, z, perms, psigns)
-            if sg > 0:
+            kb = gkey[b - ng] + 4.0 if b >= ng else gkey[b]
+            if kb < k2:
                 b += 1
             else:
                 break
-        w = pre[b] - pre[a]
+        gb[a] = b
+    amax = 0
+    wmax = -1
+    for a in range(ng):
+        w = pre[gb[a]] - pre[a]
+        if w > wmax:
+            wmax = w
+            amax = a
+    bs = _bstar(W, Wa, V, Va, rep, ng, amax, gb[amax], amax + ng, bc, A, B, s1, P, z, perms, psigns)
+    best = pre[bs] - pre[amax]
+    c = 2 * ng  # no certificate yet (b*(a) <= a + ng always)
+    for a in range(ng - 1, -1, -1):
+        lim = min(c, a + ng)
+        if pre[lim] - pre[a] <= best:
+            continue
+        g0 = gb[a]
+        if a < g0 < lim:
+            if not _tpos(W, Wa, V, Va, rep, ng, a, g0, bc, A, B, s1, P, z, perms, psigns):
+                c = g0
+                lim = g0
+                if pre[lim] - pre[a] <= best:
+                    continue
+        bs = _bstar(W, Wa, V, Va, rep, ng, a, g0, lim, bc, A, B, s1, P, z, perms, psigns)
+        c = bs
+        w = pre[bs] - pre[a]
         if w > best:
             best = w
-    return ns - best
+    return best
 
 
 @njit(cache=True)
@@ -1182,6 +1238,8 @@ def _work(n):
         np.empty(n, dtype=np.int64),
         np.empty(2 * n, dtype=np.uint32),
         np.empty(256, dtype=np.int64),
+        np.empty(n),
+        np.empty(n, dtype=np.int64),
     )
 
 
