@@ -14,12 +14,13 @@ floating point only proposes candidates:
   the support's system with lambda >= 0, :func:`convex_combination`) and removed; a step that
   does not verify ends the packing (the bound stays valid, only less tight).
 * **upper** (one halfspace): for any u != 0 the closed halfspace {x : u.(x - q) >= 0} contains q,
-  so depth <= #{i : u.(x_i - q) >= 0}. Candidates: q - x_i, q - mean, +-coordinate axes,
-  +-principal axes, random directions, then a random local search. Counts are certified with a
-  float filter: fl(u.fl(x - q)) is within (d + 2) 2^-52 sum_k |u_k| |fl(x_k - q_k)| + d 2^-1070
-  of the exact value (standard dot-product error bound with a factor-2 margin, underflow
-  included), so "fl + bound >= 0" over-counts; the chosen direction's undecided signs are then
-  decided exactly, so ``upper`` is the exact count of one explicit halfspace.
+  so depth <= #{i : u.(x_i - q) >= 0}. Candidates: q - x_i (at most 256), q - mean,
+  +-coordinate axes, +-principal axes, random directions, then a random local search, all
+  screened by float counts (heuristic). The chosen direction's count is then exact: a float
+  filter decides a sign when |fl(u.fl(x - q))| exceeds (d + 2) 2^-52 sum_k |u_k| |fl(x_k - q_k)|
+  + d 2^-1070 (the standard dot-product error bound with a factor-2 margin, underflow
+  included), Fractions decide the rest, so ``upper`` is the exact count of one explicit
+  halfspace.
 * **exact by subset enumeration** (small cells): depth(q) = min{|R| : q not in conv(X \\ R)}
   (a closed halfspace with q and only the points R separates q from X \\ R strictly, and
   conversely). Every R with |R| < lower is settled (it cannot meet all disjoint simplices); for
@@ -299,14 +300,15 @@ def _lp_separator(A: np.ndarray, rows: np.ndarray) -> np.ndarray | None:
 
 # -- the bracket of one query ----------------------------------------------------------------
 def _upper(P: np.ndarray, q: np.ndarray, rng: np.random.Generator, n_random: int, steps: int):
-    """(exact count, u) of the best candidate halfspace {u.(x - q) >= 0}."""
+    """(exact count, u) of the best candidate halfspace {u.(x - q) >= 0}: candidates are
+    screened by their float counts (a heuristic only), the chosen one is counted exactly."""
     n, d = P.shape
     A = P - q
     nz = np.any(A != 0.0, axis=1)
     cands = [np.eye(d), -np.eye(d)]
     An = A[nz]
     if An.shape[0]:
-        take = An if An.shape[0] <= 1500 else An[rng.choice(An.shape[0], 1500, replace=False)]
+        take = An if An.shape[0] <= 256 else An[rng.choice(An.shape[0], 256, replace=False)]
         cands += [-take, -An.mean(axis=0, keepdims=True)]
         if An.shape[0] > 1:
             _, _, vt = np.linalg.svd(An - An.mean(axis=0), full_matrices=False)
@@ -314,18 +316,18 @@ def _upper(P: np.ndarray, q: np.ndarray, rng: np.random.Generator, n_random: int
     cands.append(rng.normal(size=(n_random, d)))
     U = np.vstack(cands)
     U = U[np.any(U != 0.0, axis=1) & np.all(np.isfinite(U), axis=1)]
-    S, B = _filtered(A, U)
-    hi = np.sum(S + B >= 0, axis=0)  # certified over-count per direction
-    k = int(np.argmin(hi))
-    u, best = U[k].copy(), int(hi[k])
+    with np.errstate(over="ignore", invalid="ignore"):
+        approx = np.sum(~((A @ U.T) < 0), axis=0)  # float screening (NaN counts as inside)
+    k = int(np.argmin(approx))
+    u, best = U[k].copy(), int(approx[k])
     sigma = 0.5
     for _ in range(steps):
         if best == 0:
             break
         scale = np.linalg.norm(u)
         trial = u + sigma * scale * rng.normal(size=(8, d)) / math.sqrt(d)
-        S, B = _filtered(A, trial)
-        h = np.sum(S + B >= 0, axis=0)
+        with np.errstate(over="ignore", invalid="ignore"):
+            h = np.sum(~((A @ trial.T) < 0), axis=0)
         j = int(np.argmin(h))
         if h[j] <= best:
             if h[j] < best:
@@ -355,12 +357,13 @@ def _bracket_one(
     alive = np.ones(n, dtype=bool)
     alive[eq] = False
     remaining = np.nonzero(alive)[0]
-    sample = 12 * (d + 1)
     while len(subsets) < upper and remaining.size:
         cert = None
-        if remaining.size > 2 * sample:  # a small LP on a random sample first
+        sample = 12 * (d + 1)
+        while cert is None and remaining.size > 2 * sample:  # NNLS on growing random samples
             sup = _nnls_simplex(A, rng.choice(remaining, sample, replace=False))
             cert = convex_combination(P, q, sup) if sup is not None else None
+            sample *= 4
         if cert is None:
             sup = _lp_simplex(A, remaining)
             cert = convex_combination(P, q, sup) if sup is not None else None
