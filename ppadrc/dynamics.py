@@ -50,7 +50,7 @@ from numba import njit
 from ._validate import check_seed
 from .errors import DegenerateInputError, ParameterError
 from .faults import draw_fault_randomness, faulty_message, strategy_arrays
-from .geometry.kernels import centerpoint_2d, centerpoint_3d
+from .geometry.kernels import centerpoint_2d, centerpoint_2d_certified, centerpoint_3d
 from .network.from_scenario import build_graphs, check_hypotheses, graph_is_random
 from .scenario import Scenario
 
@@ -233,46 +233,67 @@ def _faulty_round(nf, fcode, fparams, ffactor, fault_u, t, adj_t, y, x, prev, ha
                     fcode, fparams, ffactor, fault_u, t, f, r, y, x, adj_t, prev, mbuf
                 ):
                     has[f, r] = True
-                    msg[f, r] = mbuf
+                    for c in range(mbuf.shape[0]):
+                        msg[f, r, c] = mbuf[c]
 
 
 @njit(cache=True)
 def _assemble(nf, adj_t, i, y, has, msg, include_self, buf):
     """Agent i's received set into buf[:m]: y_j(t) for j ∈ N̄_i^in(t) ascending (and i itself
     if include_self), then its faulty in-neighbours' messages ascending. Returns m."""
-    nb = y.shape[0]
+    nb, d = y.shape
     m = 0
     for j in range(nb):
         if adj_t[i, j] or (include_self and j == i):
-            buf[m] = y[j]
+            for c in range(d):
+                buf[m, c] = y[j, c]
             m += 1
     for f in range(nf):
         if has[f, i]:
-            buf[m] = msg[f, i]
+            for c in range(d):
+                buf[m, c] = msg[f, i, c]
             m += 1
     return m
 
 
 @njit(cache=True)
+def _store_fail(fail_set, buf, m):
+    """The failing agent's received set buf[:m] into fail_set (rows m.. NaN)."""
+    for q in range(fail_set.shape[0]):
+        for c in range(fail_set.shape[1]):
+            fail_set[q, c] = buf[q, c] if q < m else np.nan
+
+
+@njit(cache=True)
+def _record_centre(recS, recD, recV, ri, i, s, dep, viol, acc):
+    """Transcript row ri of agent i: centerpoint s, its exact depth, and its rounding-level
+    violation (acceptance 2; NaN otherwise)."""
+    for c in range(s.shape[0]):
+        recS[ri, i, c] = s[c]
+    recD[ri, i] = dep
+    recV[ri, i] = viol if acc == 2 else np.nan
+
+
+@njit(cache=True)
 def _end_round(nf, rec, ri, x, eta, y, has, msg, recX, recN, recY, recF, prev):
     """Record round t (when ``rec``); this round's messages become the adversary's ``prev``."""
-    nb = x.shape[0]
+    nb, d = x.shape
+    # element loops, not slice assignment: numba compiles a formatted shape-mismatch error for
+    # every array-to-slice assignment signature, seconds of cold-start time for nothing
     if rec:
-        recX[ri] = x
-        recN[ri] = eta
-        recY[ri] = y
+        for j in range(nb):
+            for c in range(d):
+                recX[ri, j, c] = x[j, c]
+                recN[ri, j, c] = eta[j, c]
+                recY[ri, j, c] = y[j, c]
         for f in range(nf):
             for r in range(nb):
-                if has[f, r]:
-                    recF[ri, f, r] = msg[f, r]
-                else:
-                    recF[ri, f, r] = np.nan
+                for c in range(d):
+                    recF[ri, f, r, c] = msg[f, r, c] if has[f, r] else np.nan
     for f in range(nf):
         for r in range(nb):
-            if has[f, r]:
-                prev[f, r] = msg[f, r]
-            else:
-                prev[f, r] = np.nan
+            for c in range(d):
+                prev[f, r, c] = msg[f, r, c] if has[f, r] else np.nan
 
 
 @njit(cache=True)
@@ -317,6 +338,7 @@ def run_kernel_2d(
     px = np.empty(cap)
     py = np.empty(cap)
     s = np.empty(d)
+    cert = np.empty((2, 2))  # centerpoint_2d_certified's certificate (unused here)
     n_approx = 0
     n_relaxed = 0
     max_viol = 0.0
@@ -339,12 +361,13 @@ def run_kernel_2d(
                     s[k] = x[i, k]
                 dep, kk, viol = 0, 0, 0.0
             else:
-                dep, viol, scale, kk = centerpoint_2d(buf, m, ws, idx, ang, half, nl, nr, px, py, s)
+                dep, viol, scale, kk, _ = centerpoint_2d_certified(
+                    buf, m, ws, idx, ang, half, nl, nr, px, py, s, cert
+                )
                 kacc = kk if kacc_div == 0 else (m + kacc_div - 1) // kacc_div
                 acc = _accept(dep, kk, kacc, viol, scale)
                 if acc == 3:
-                    fail_set[:m] = buf[:m]
-                    fail_set[m:] = np.nan
+                    _store_fail(fail_set, buf, m)
                     return x, 1, t, i, n_approx, max_viol, n_relaxed
                 if acc == 2:
                     n_approx += 1
@@ -355,9 +378,7 @@ def run_kernel_2d(
             for k in range(d):
                 xn[i, k] = g * s[k] + (1.0 - g) * x[i, k]
             if rec:
-                recS[ri, i] = s
-                recD[ri, i] = dep
-                recV[ri, i] = viol if acc == 2 else np.nan
+                _record_centre(recS, recD, recV, ri, i, s, dep, viol, acc)
         _end_round(nf, rec, ri, x, eta, y, has, msg, recX, recN, recY, recF, prev)
         x, xn = xn, x
     return x, 0, -1, -1, n_approx, max_viol, n_relaxed
@@ -409,8 +430,7 @@ def run_kernel_3d(
                 kacc = kk if kacc_div == 0 else (m + kacc_div - 1) // kacc_div
                 acc = _accept(dep, kk, kacc, viol, scale)
                 if acc == 3:
-                    fail_set[:m] = buf[:m]
-                    fail_set[m:] = np.nan
+                    _store_fail(fail_set, buf, m)
                     return x, 1, t, i, n_approx, max_viol, n_relaxed
                 if acc == 2:
                     n_approx += 1
@@ -421,9 +441,7 @@ def run_kernel_3d(
             for k in range(d):
                 xn[i, k] = g * s[k] + (1.0 - g) * x[i, k]
             if rec:
-                recS[ri, i] = s
-                recD[ri, i] = dep
-                recV[ri, i] = viol if acc == 2 else np.nan
+                _record_centre(recS, recD, recV, ri, i, s, dep, viol, acc)
         _end_round(nf, rec, ri, x, eta, y, has, msg, recX, recN, recY, recF, prev)
         x, xn = xn, x
     return x, 0, -1, -1, n_approx, max_viol, n_relaxed

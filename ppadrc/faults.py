@@ -329,12 +329,15 @@ def faulty_message(code, params, factor, U, t, f, r, y, x, adj_t, prev, out):
     if code == 6 or code == 7:
         return _linear_message(params, U, t, f, r, y if code == 6 else x, prev, out)
     if code == 0:
-        out[:] = params[0]
+        for k in range(d):
+            out[k] = params[0, k]
     elif code == 1:
         for k in range(d):
             out[k] = params[0, k] + (params[1, k] - params[0, k]) * U[t, f, r, k]
     elif code == 2:
-        out[:] = params[(r + t) % params.shape[0]]
+        q = (r + t) % params.shape[0]
+        for k in range(d):
+            out[k] = params[q, k]
     else:
         nb = y.shape[0]
         ybar = np.zeros(d)

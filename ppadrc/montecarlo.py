@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from . import __version__, dynamics
+from . import __version__, dynamics, precompile
 from ._validate import check_seed
 from .errors import ParameterError
 from .io import atomic_savez, atomic_write_text, dumps, finite_or_null
@@ -112,12 +112,11 @@ def warm_up(sc: Scenario, seed: int) -> None:
     """Compile (or load from numba's cache) every kernel the scenario's runs call, in this
     process, by running one round of run 0. ``simulate`` calls it before starting worker
     processes, so the kernels are compiled once and the workers (forked, or loading the cache
-    this wrote) do not compile them again. An error here (the same error run 0 raises in its
-    chunk) is left to the chunk, which reports it with the checkpoint semantics."""
-    try:
-        dynamics.run_batch(sc.replace(iterations=1), seed, [0])
-    except Exception:  # noqa: BLE001 - compilation is the only purpose; the run reports errors
-        return
+    this wrote) do not compile them again; on a cold cache the centerpoint subtree compiles in a
+    child process meanwhile (:mod:`ppadrc.precompile`). An error here (the same error run 0
+    raises in its chunk) is left to the chunk, which reports it with the checkpoint
+    semantics."""
+    precompile.compile_kernels(sc, seed)
 
 
 def simulate(

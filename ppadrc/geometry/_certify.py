@@ -38,6 +38,8 @@ from fractions import Fraction
 import numpy as np
 from numba import njit, objmode
 
+from ._order import argsort_prefix, median_prefix
+
 MAX_SYSTEMS = 20_000  # linear systems tried before giving up (O(#constraints^d) otherwise)
 _NEAREST = {2: 16, 3: 12}  # constraints nearest to the hint tried first
 
@@ -561,21 +563,32 @@ def norm_up(v0, v1, v2):
 
 
 @njit(cache=True)
+def _column_medians(P, m):
+    """Coordinate-wise median of the rows P[:m] (np.median of each column)."""
+    d = P.shape[1]
+    med = np.empty(d)
+    col = np.empty(m)
+    for c in range(d):
+        for q in range(m):
+            col[q] = P[q, c]
+        med[c] = median_prefix(col, m)
+    return med
+
+
+@njit(cache=True)
 def _box_centre_bound(P, m, k, z):
     """z = centre of the bounding box of the m - k + 1 points of P (m x d, d = 2, 3) nearest the
     coordinate-wise median; returns an upper bound on the distance from z to any point of that
     box, hence to D_k (which lies in the hull of any m - k + 1 of the points)."""
     d = P.shape[1]
-    med = np.empty(d)
-    for c in range(d):
-        med[c] = np.median(P[:m, c])
+    med = _column_medians(P, m)
     dist = np.empty(m)
     for q in range(m):
         dq = 0.0
         for c in range(d):
             dq = max(dq, abs(P[q, c] - med[c]))
         dist[q] = dq
-    order = np.argsort(dist)
+    order = argsort_prefix(dist, m)  # any m - k + 1 nearest points will do; ties by index
     w = np.zeros(3)
     for c in range(d):
         lo = P[order[0], c]
@@ -597,15 +610,15 @@ def _rational_or_box(P, m, k, hint, z):
     points (2-D). Writes the point into z; returns the distance bound."""
     d = P.shape[1]
     h = np.empty(d)
-    med = np.empty(d)
+    med = _column_medians(P, m)
     for c in range(d):
-        med[c] = np.median(P[:m, c])
         h[c] = hint[c] if np.isfinite(hint[c]) else med[c]
     Pm = P[:m].copy()
     zq = np.empty(d)
     with objmode(b="float64"):
         b = rounded_vertex(Pm, k, h, zq)
     if b >= 0.0:
-        z[:d] = zq
+        for c in range(d):  # element copies: see dynamics._end_round
+            z[c] = zq[c]
         return b
     return _box_centre_bound(P, m, k, z)

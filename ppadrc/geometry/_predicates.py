@@ -272,7 +272,7 @@ def _det_terms_ext(A, B, d, perms, psigns, sgn, pm, pe, npart, prod, tmp):
 @njit(cache=True)
 def _exact_det_sign(A, B, d, perms, psigns):
     """Exact sign of det(A - B) for d x d float64 matrices (expansion into monomials)."""
-    return _exact_det_sign2(A, B, A, B, d, perms, psigns, False)
+    return _exact_det_sign2(A, B, A, B, d, perms, psigns, np.bool_(False))
 
 
 @njit(cache=True)
@@ -285,13 +285,13 @@ def _exact_det_sign2(A1, B1, A2, B2, d, perms, psigns, two):
     if _plain_safe(A1, B1, d) and (not two or _plain_safe(A2, B2, d)):
         terms = np.empty(maxterms)
         partials = np.empty(maxterms + 1)
-        nt = _det_terms(A1, B1, d, perms, psigns, 1.0, terms, 0, prod, tmp)
+        nt = _det_terms(A1, B1, d, perms, psigns, 1.0, terms, np.int64(0), prod, tmp)
         if two:
             nt = _det_terms(A2, B2, d, perms, psigns, 1.0, terms, nt, prod, tmp)
         return exact_sum_sign(terms, nt, partials)
     pm = np.zeros(maxterms + 1)
     pe = np.zeros(maxterms + 1, dtype=np.int64)
-    npart = _det_terms_ext(A1, B1, d, perms, psigns, 1.0, pm, pe, 0, prod, tmp)
+    npart = _det_terms_ext(A1, B1, d, perms, psigns, 1.0, pm, pe, np.int64(0), prod, tmp)
     if two:
         npart = _det_terms_ext(A2, B2, d, perms, psigns, 1.0, pm, pe, npart, prod, tmp)
     return _ext_sign(pm, npart)
@@ -464,7 +464,7 @@ def det_sign_sum2(A1, B1, A2, B2, d, perms, psigns):
     if p1 == 0.0 and p2 == 0.0 and _products_vanish(A1, B1, d, perms):
         if _products_vanish(A2, B2, d, perms):
             return 0
-    return _exact_det_sign2(A1, B1, A2, B2, d, perms, psigns, True)
+    return _exact_det_sign2(A1, B1, A2, B2, d, perms, psigns, np.bool_(True))
 
 
 @njit(cache=True)

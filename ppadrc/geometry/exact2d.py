@@ -35,6 +35,7 @@ from numba import njit
 from .._validate import as_point_batch
 from ..errors import DegenerateInputError, ParameterError
 from ._certify import _rational_or_box, norm_up, two_sum_err
+from ._order import median_prefix, sort_prefix
 from ._predicates import PERMS, det_sign_sum2, orient2d
 from ._scaling import batch_exponents, scale_xy, unscale_point, upscale_bound
 from .depth import _depth2d_one, depth2d_one
@@ -124,12 +125,12 @@ def _frame2(x, y, m, k, fx, fy):
     the exponent of the Chebyshev distance from c to its (m - k + 1)-th nearest point (clamped
     at -900 so far points stay finite). Writes the frame coordinates (x - c) 2**-es into fx,
     fy and returns (cx, cy, es, box half-width in frame units)."""
-    cx = np.median(x[:m])
-    cy = np.median(y[:m])
+    cx = median_prefix(x, m)
+    cy = median_prefix(y, m)
     dist = np.empty(m)
     for q in range(m):
         dist[q] = max(abs(x[q] - cx), abs(y[q] - cy))
-    dist.sort()
+    sort_prefix(dist, m)
     span = dist[min(m - 1, max(0, m - k))]
     if span == 0.0:
         span = dist[m - 1]
@@ -151,7 +152,7 @@ def _box(w, vx, vy):
     vy[2] = w
     vx[3] = -w
     vy[3] = w
-    return 4
+    return np.int64(4)
 
 
 @njit(cache=True)
@@ -284,12 +285,12 @@ def centerpoint2d_full(px, py, m, k, ws, idx, ang, half, nl, nr, cert):
     fy = np.empty(m)
     cx, cy, es, w = _frame2(x, y, m, k, fx, fy)
     nv = _box(w, vx, vy)
-    nv = _clip_pass(x, y, fx, fy, m, k, nl, nr, True, vx, vy, wx, wy, fbuf, nv, 0.0)
+    nv = _clip_pass(x, y, fx, fy, m, k, nl, nr, np.bool_(True), vx, vy, wx, wy, fbuf, nv, 0.0)
     qx, qy, dep = _try_polygon(x, y, k, vx, vy, nv, idx, ang, half, cx, cy, es)
     if dep >= k:
         return qx, qy, dep, 0.0
     nv = _box(w, vx, vy)
-    nv = _clip_pass(x, y, fx, fy, m, k, nl, nr, False, vx, vy, wx, wy, fbuf, nv, 0.0)
+    nv = _clip_pass(x, y, fx, fy, m, k, nl, nr, np.bool_(False), vx, vy, wx, wy, fbuf, nv, 0.0)
     qx, qy, dep = _try_polygon(x, y, k, vx, vy, nv, idx, ang, half, cx, cy, es)
     if dep >= k:
         return qx, qy, dep, 0.0
@@ -310,7 +311,7 @@ def centerpoint2d_full(px, py, m, k, ws, idx, ang, half, nl, nr, cert):
     while nv <= 0 and eps < 2.0**-20 * w:
         off = eps
         nv = _box(w, vx, vy)
-        nv = _clip_pass(x, y, fx, fy, m, k, nl, nr, False, vx, vy, wx, wy, fbuf, nv, off)
+        nv = _clip_pass(x, y, fx, fy, m, k, nl, nr, np.bool_(False), vx, vy, wx, wy, fbuf, nv, off)
         eps *= 2.0
     zc = np.empty(2)
     zd = np.empty(2)
@@ -332,8 +333,9 @@ def centerpoint2d_full(px, py, m, k, ws, idx, ang, half, nl, nr, cert):
             z[1], e1 = two_sum_err(cy, zd[1])
             if _in_region_dd(x, y, m, k, nl, nr, zc, zd):
                 viol = norm_up(e0, e1, 0.0)
-                cert[0] = zc
-                cert[1] = zd
+                for c in range(2):  # element copies: see dynamics._end_round
+                    cert[0, c] = zc[c]
+                    cert[1, c] = zd[c]
     if not viol < math.inf:
         P = np.empty((m, 2))
         for q in range(m):

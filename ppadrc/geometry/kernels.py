@@ -36,7 +36,7 @@ def centerpoint_2d(buf, m, ws, idx, ang, half, nl, nr, px, py, out):
     return dep, v, mx, k
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def centerpoint_2d_certified(buf, m, ws, idx, ang, half, nl, nr, px, py, out, cert):
     """``centerpoint_2d`` that also returns its certificate: (depth, violation, scale, k, e).
     When the violation came from the double-double certificate, (cert[0] + cert[1]) * 2**e is
