@@ -252,6 +252,24 @@ def test_unsupported_dimension_is_not_applicable_not_skipped():
     assert exc.value.parameter == "d"
 
 
+def test_declared_refusals_get_their_time_and_a_reason_for_no_depth():
+    # radon declares DegenerateInputError on collinear-up-to-rounding sets when g > 1
+    spec = BenchSpec(
+        algorithms=("radon",),
+        dims=(2,),
+        ns=(100,),
+        distributions=("near_degenerate",),
+        repeats=2,
+        crosscheck=(),
+        baseline=(),
+    )
+    (c,) = run_bench(spec, progress=False)["cells"]
+    assert c["status"] == "ok" and c["degenerate"] == 2
+    assert c["refusal_time"]["n"] == 2 and c["refusal_time"]["median_s"] > 0
+    assert "declared refusal" in c["depth"]["skipped"]
+    assert c["check"]["status"] == "unchecked"
+
+
 def test_v1_spec_json_is_read_with_defaults():
     data = BenchSpec(algorithms=("radon",), dims=(2,), **TINY).to_json()
     data["schema"] = "ppadrc.bench_spec/v1"

@@ -152,6 +152,7 @@ def run_cell(
         return cell, None, ([], [])
     times, sets, seeds, centres = [], [], [], []
     degenerate: list[str] = []
+    refusal_times: list[float] = []
     budget = spec.repeats * spec.max_call_seconds
     spent = 0.0
     for r in range(spec.repeats):
@@ -163,6 +164,7 @@ def run_cell(
         except DegenerateInputError as exc:
             degenerate.append(str(exc)[:200])
             t = time.perf_counter() - t0
+            refusal_times.append(t)
             p = None
         except CallTimeout:
             cell["timeouts"] = 1
@@ -182,6 +184,8 @@ def run_cell(
     cell.update(status="ok", time=summarize_times(times), degenerate=len(degenerate))
     if degenerate:
         cell["degenerate_example"] = degenerate[0]
+        # time until the declared refusal (not in ``time``: no point was returned)
+        cell["refusal_time"] = summarize_times(refusal_times)
     method, why = depth_method(spec, n, d)
     lower: list[int] = []
     upper: list[int] = []
@@ -213,7 +217,11 @@ def run_cell(
         cell["depth_eval_s"] = t_depth
     cell["depth"] = depth_summary(lower, n, d, g, upper, method, why)
     if not centres:
-        cell["depth"]["skipped"] = "no returned point (every timed call raised or timed out)"
+        cell["depth"]["skipped"] = (
+            "no returned point: every timed call was a declared refusal (DegenerateInputError)"
+            if degenerate and "timeouts" not in cell
+            else "no returned point (the timed calls raised or timed out)"
+        )
     batch, batch_depths = _batch(alg, spec, dist, n, d, cell["time"]["median_s"])
     if method != "exact":
         batch_depths = []  # the batch kernels' depths are exact, but keep one rule per cell

@@ -67,9 +67,12 @@ def cell_rows(result: dict[str, Any]) -> list[str]:
             else:
                 method = f"bracket ({dep.get('exact', 0)}/{dep['count']} exact)"
         rate = _f(b.get("sets_per_s")) if b.get("status") == "ok" else "–"
+        t_call = _time(c.get("time"))
+        if t_call == "–" and c.get("refusal_time"):
+            t_call = f"refused: {_time(c['refusal_time'])}"
         lines.append(
             f"| {c['algorithm']} | {c['d']} | {c['n']} | {c['distribution']} "
-            f"| {_time(c.get('time'))} | {_f(c.get('warmup_s'))} | {rate} | {method} "
+            f"| {t_call} | {_f(c.get('warmup_s'))} | {rate} | {method} "
             f"| {_depth_cell(dep, 'min')} | {_depth_cell(dep, 'median')} | {g} "
             f"| {_f(dep.get('centerpoint_fraction'))} | {check} |"
         )
