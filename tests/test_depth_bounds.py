@@ -116,6 +116,28 @@ def test_d6_gaussian_bracket_is_certified_and_informative():
     assert halfspace_count(X, q, b.direction) == b.upper
 
 
+@pytest.mark.parametrize("d, n", [(3, 600), (4, 100)])
+def test_group_depth_lower_bound_is_certified(d, n):
+    """n > GROUP_SIZE[d]: the sum of exact depths over a partition into groups bounds the depth
+    from below (and beats the simplex packing on a Gaussian sample)."""
+    import dataclasses
+
+    rng = np.random.default_rng(11)
+    X = rng.normal(size=(n, d))
+    q = np.median(X, axis=0)
+    (b,) = depth_brackets(X, q)
+    assert b.lower_method == "group_depths" and sum(b.group_depths) == b.lower
+    assert b.lower <= exact_depth(X, q) <= b.upper
+    assert verify_bracket(X, q, b)
+    (plain,) = depth_brackets(X, q, group_depths=False)
+    assert plain.lower < b.lower and plain.lower <= exact_depth(X, q)
+    k = len(b.groups)
+    bad = dataclasses.replace(b, group_depths=[t + 1 for t in b.group_depths], lower=b.lower + k)
+    assert not verify_bracket(X, q, bad)  # claimed group depths are recomputed
+    bad = dataclasses.replace(b, groups=b.groups[1:], group_depths=b.group_depths[1:])
+    assert not verify_bracket(X, q, bad)  # the groups must partition X
+
+
 def test_all_points_equal_to_q():
     X = np.ones((5, 6))
     (b,) = depth_brackets(X, X[0])

@@ -21,6 +21,10 @@ floating point only proposes candidates:
   + d 2^-1070 (the standard dot-product error bound with a factor-2 margin, underflow
   included), Fractions decide the rest, so ``upper`` is the exact count of one explicit
   halfspace.
+* **lower** (group depths; d = 2, 3, 4 only, n > GROUP_SIZE[d]): for a partition of X into
+  groups G_j, every closed halfspace containing q holds at least depth(q; G_j) points of each
+  G_j, so depth >= sum_j depth(q; G_j); each term is the exact ``halfspace_depth`` of a group
+  small enough to afford it. Used when it beats the simplex packing.
 * **exact by subset enumeration** (small cells): depth(q) = min{|R| : q not in conv(X \\ R)}
   (a closed halfspace with q and only the points R separates q from X \\ R strictly, and
   conversely). Every R with |R| < lower is settled (it cannot meet all disjoint simplices); for
@@ -58,6 +62,9 @@ DEFAULT_EXACT_BUDGET = 3000
 DEFAULT_RANDOM_DIRECTIONS = 64
 #: default number of steps of the random local search for the upper bound
 DEFAULT_LOCAL_STEPS = 120
+#: group size of the group-depth lower bound, per d with an exact depth (cost per group:
+#: about 20 ms at 250 points in 3-D, 7 ms at 30 points in 4-D)
+GROUP_SIZE = {2: 10_000, 3: 250, 4: 30}
 
 
 @dataclass
@@ -69,7 +76,9 @@ class Bracket:
     weights: exact convex weights (Fractions) of each subset (sum 1, >= 0, sum w x = q).
     direction: u with #{i : u.(x_i - q) >= 0} == ``upper_count`` (None if upper came from n).
     method: "exact" when lower == upper, else "certified_bounds".
-    lower_method: "disjoint_simplices" or "subset_enumeration".
+    lower_method: "disjoint_simplices", "subset_enumeration" or "group_depths".
+    groups: for "group_depths", disjoint index tuples G_j covering the points and their exact
+    depths t_j (``halfspace_depth``, d <= 4) with sum t_j == lower.
     """
 
     lower: int
@@ -80,6 +89,8 @@ class Bracket:
     upper_count: int | None = None
     lower_method: str = "disjoint_simplices"
     enumerated_subsets: int = 0
+    groups: list[tuple[int, ...]] = field(default_factory=list)
+    group_depths: list[int] = field(default_factory=list)
 
     @property
     def exact(self) -> bool:
@@ -345,6 +356,7 @@ def _bracket_one(
     exact_budget: int,
     n_random: int,
     steps: int,
+    group_depths: bool = True,
 ) -> Bracket:
     n, d = P.shape
     eq = np.nonzero(np.all(P == q, axis=1))[0]
@@ -354,10 +366,16 @@ def _bracket_one(
         return Bracket(n, n, subsets, weights)
     upper, u = _upper(P, q, rng, n_random, steps)
     A = P - q
+    grouped = None
+    if group_depths and d in GROUP_SIZE and n > GROUP_SIZE[d]:
+        grouped = _group_lower(P, q, rng)
     alive = np.ones(n, dtype=bool)
     alive[eq] = False
     remaining = np.nonzero(alive)[0]
-    while len(subsets) < upper and remaining.size:
+    # a simplex packing rarely exceeds n / (d + 1): skip it when the groups already beat that
+    # (only the tightness depends on this choice; every bound kept is certified)
+    pack = grouped is None or sum(grouped[1]) < n / (d + 1)
+    while pack and len(subsets) < upper and remaining.size:
         cert = None
         sample = 12 * (d + 1)
         while cert is None and remaining.size > 2 * sample:  # NNLS on growing random samples
@@ -374,9 +392,29 @@ def _bracket_one(
         alive[list(cert[0])] = False
         remaining = np.nonzero(alive)[0]
     br = Bracket(len(subsets), upper, subsets, weights, u, upper)
+    if grouped is not None and sum(grouped[1]) > br.lower:
+        br.lower, br.lower_method = sum(grouped[1]), "group_depths"
+        br.groups, br.group_depths = grouped
     if not br.exact and exact_budget > 0:
         _enumerate(P, q, A, br, exact_budget)
     return br
+
+
+def _group_lower(P: np.ndarray, q: np.ndarray, rng: np.random.Generator):
+    """(groups, depths) of a random partition of X into groups G_j of about GROUP_SIZE[d]
+    points with depth(q; G_j) exact (``halfspace_depth``), or None for unscalable input. Every
+    closed halfspace containing q holds at least depth(q; G_j) points of each G_j, so
+    depth(q; X) >= sum_j depth(q; G_j)."""
+    from .depth import halfspace_depth
+
+    n, d = P.shape
+    k = -(-n // GROUP_SIZE[d])
+    groups = [tuple(int(i) for i in g) for g in np.array_split(rng.permutation(n), k)]
+    try:
+        t = [int(halfspace_depth(P[list(g)], q[None, :])[0]) for g in groups]
+    except DegenerateInputError:
+        return None
+    return groups, t
 
 
 def _enumerate(P: np.ndarray, q: np.ndarray, A: np.ndarray, br: Bracket, budget: int) -> None:
@@ -434,12 +472,15 @@ def depth_brackets(
     exact_budget: int = DEFAULT_EXACT_BUDGET,
     random_directions: int = DEFAULT_RANDOM_DIRECTIONS,
     local_steps: int = DEFAULT_LOCAL_STEPS,
+    group_depths: bool = True,
 ) -> list[Bracket]:
     """The certified :class:`Bracket` of every query (module docstring).
 
     points: (n, d) array X; queries: (m, d) or (d,) array. seed: the candidate directions'
     generator (the bounds are certified for any seed; only their tightness depends on it).
     exact_budget: most subsets R the exact enumeration visits per query (0: bounds only).
+    group_depths: for d = 2, 3, 4 and n > GROUP_SIZE[d], also try the group-depth lower bound
+    (module docstring).
     Indices in the certificates refer to rows of ``points``.
     """
     for name, v, lo in (
@@ -455,7 +496,15 @@ def depth_brackets(
     for k, q in enumerate(Q):
         rng = np.random.default_rng(np.random.SeedSequence(int(seed), spawn_key=(k,)))
         out.append(
-            _bracket_one(P, q, rng, int(exact_budget), int(random_directions), int(local_steps))
+            _bracket_one(
+                P,
+                q,
+                rng,
+                int(exact_budget),
+                int(random_directions),
+                int(local_steps),
+                bool(group_depths),
+            )
         )
     return out
 
@@ -471,10 +520,12 @@ def depth_bounds(points, queries, **kwargs) -> tuple[np.ndarray, np.ndarray]:
 
 
 def verify_bracket(points, query, bracket: Bracket) -> bool:
-    """Re-check a bracket's certificates independently in plain Fraction arithmetic (no float
-    filter): the subsets are disjoint, each weight vector is an exact convex combination giving
-    q, len(subsets) <= lower (the excess only with ``subset_enumeration``), and the direction's
-    exact count is ``upper``. Works in the caller's coordinates (scaling-invariant)."""
+    """Re-check a bracket's certificates independently, without the float filter: the subsets
+    are disjoint, each weight vector is an exact convex combination giving q (Fractions),
+    len(subsets) <= lower (the excess only with ``subset_enumeration``, whose level-by-level
+    certificates are not stored), for ``group_depths`` the groups partition the points and their
+    exact depths (recomputed with ``halfspace_depth``) sum to lower, and the direction's exact
+    count (Fractions) is ``upper``. Works in the caller's coordinates (scaling-invariant)."""
     P = as_points(points, "points")
     q = as_points(query, "query", dim=P.shape[1])[0]
     seen: set[int] = set()
@@ -488,7 +539,16 @@ def verify_bracket(points, query, bracket: Bracket) -> bool:
         for k in range(P.shape[1]):
             if sum((wi * _fr(P[i, k]) for i, wi in zip(s, w)), Fraction(0)) != qf[k]:
                 return False
-    if len(bracket.subsets) != bracket.lower and bracket.lower_method != "subset_enumeration":
+    if bracket.lower_method == "group_depths":
+        from .depth import halfspace_depth
+
+        members = sorted(i for g in bracket.groups for i in g)
+        if members != list(range(P.shape[0])):
+            return False  # the groups must partition the points
+        t = [int(halfspace_depth(P[list(g)], q[None, :])[0]) for g in bracket.groups]
+        if t != list(bracket.group_depths) or sum(t) != bracket.lower:
+            return False
+    elif len(bracket.subsets) != bracket.lower and bracket.lower_method != "subset_enumeration":
         return False
     if len(bracket.subsets) > bracket.upper:
         return False
