@@ -1,0 +1,110 @@
+"""The parallel cold-start compile plan (``ppadrc.precompile``): every job compiles with the
+argument types the kernel passes (so the kernel's own compile finds its callees compiled and
+compiles nothing twice), failures of a child are harmless, and results do not change."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+
+from ppadrc import montecarlo, precompile
+from ppadrc.scenario import load_scenario
+
+_PLAN_SCRIPT = textwrap.dedent(
+    """
+    import collections, json
+    from numba.core import event
+    phase = ["first"]
+    comp = collections.defaultdict(set)
+    class L(event.Listener):
+        def on_start(self, ev):
+            f = ev.data["dispatcher"].py_func
+            comp[phase[0]].add(f.__module__ + "." + f.__qualname__)
+        def on_end(self, ev):
+            pass
+    event.register("numba:compile", L())
+    from ppadrc import dynamics, precompile
+    from ppadrc.scenario import load_scenario
+    sc = load_scenario("paper-2d")
+    first, then = precompile.PLAN[2]
+    warm_before = precompile.cache_is_warm(2)
+    kids = [precompile.start_child(j) for j in first]
+    precompile.compile_round_helpers(sc, 0)
+    codes = [k.wait() for k in kids]
+    phase[0] = "then"
+    for j in then:
+        precompile._JOB_FUNCS[j]()
+    phase[0] = "kernel"
+    dynamics.run_batch(sc.replace(iterations=1), 0, [0])
+    out = {k: sorted(x for x in v if x.startswith("ppadrc.")) for k, v in comp.items()}
+    out["codes"] = codes
+    out["warm_before"] = warm_before
+    out["warm_after"] = precompile.cache_is_warm(2)
+    print(json.dumps(out))
+    """
+)
+
+
+def test_plan_jobs_match_the_kernel_so_nothing_compiles_twice(tmp_path):
+    """Cold cache (a fresh NUMBA_CACHE_DIR shared with the children): after the child jobs and
+    the parent's round helpers, the second stage compiles only ``centerpoint2d_full`` (and its
+    small ``_try_polygon``), and the kernel's compile only the kernel itself: had a job used
+    other argument types than the kernel, its function would be compiled again here."""
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"))
+    proc = subprocess.run(
+        [sys.executable, "-c", _PLAN_SCRIPT], env=env, capture_output=True, text=True, timeout=900
+    )
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    out = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert out["codes"] == [0, 0]
+    assert out["warm_before"] is False and out["warm_after"] is True
+    assert set(out["then"]) <= {
+        "ppadrc.geometry.exact2d.centerpoint2d_full",
+        "ppadrc.geometry.exact2d._try_polygon",
+    }
+    assert "ppadrc.geometry.exact2d.centerpoint2d_full" in out["then"]
+    assert out["kernel"] == ["ppadrc.dynamics.run_kernel_2d"]
+
+
+def test_job_cli_usage_error():
+    proc = subprocess.run(
+        [sys.executable, "-m", "ppadrc.precompile", "no-such-job"], capture_output=True, text=True
+    )
+    assert proc.returncode == 2
+    assert "usage" in proc.stderr
+
+
+def test_a_failing_child_is_ignored_and_changes_nothing(monkeypatch):
+    """A child that dies (here: exits 3 at once) leaves the parent to compile what is missing;
+    the runs are the same as without any precompilation."""
+    sc = load_scenario("paper-2d").replace(iterations=30)
+    ref = montecarlo.simulate(sc, runs=4, seed=3, workers=1)
+    started = []
+
+    def failing_child(job):
+        started.append(job)
+        return subprocess.Popen([sys.executable, "-c", "raise SystemExit(3)"])
+
+    monkeypatch.setattr(precompile, "start_child", failing_child)
+    monkeypatch.setattr(precompile, "cache_is_warm", lambda d: False)
+    precompile.compile_kernels(sc, 3)
+    assert started == list(precompile.PLAN[2][0])
+    got = montecarlo.simulate(sc, runs=4, seed=3, workers=2, chunk=2)
+    for key in ("finals", "n_approx", "max_violation"):
+        np.testing.assert_array_equal(got[key], ref[key])
+
+
+def test_nothing_starts_on_a_warm_cache_or_the_generic_path(monkeypatch):
+    started = []
+    monkeypatch.setattr(precompile, "start_child", lambda job: started.append(job))
+    sc = load_scenario("paper-2d").replace(iterations=2)
+    monkeypatch.setattr(precompile, "cache_is_warm", lambda d: True)
+    precompile.compile_kernels(sc, 0)
+    monkeypatch.setattr(precompile, "cache_is_warm", lambda d: False)
+    precompile.compile_kernels(sc.replace(centerpoint="radon"), 0)
+    assert started == []
