@@ -735,14 +735,14 @@ def _sweep_fast(P, z, V, Va, W, Wa, sub, ns, Qb, nq, vol, A, B, s1, perms, psign
     ivol = 1.0 / vol if vol > 2.0**-1000 else 1.0
     jref = -1
     sref = 0
+    e10, e11, e12 = e1[0], e1[1], e1[2]
+    e13 = e1[3] if d == 4 else 0.0
     for t in range(ns):
         i = sub[t]
         det, perm = _fdp(W, Wa, V, Va, r0, i, d)
         bnd = bc * perm + _UFLOW_F
-        if det > bnd:
-            h = 0
-        elif det < -bnd:
-            h = 1
+        if abs(det) > bnd:  # the common case, decided by the filter (branch-free below)
+            h = 1 if det < 0.0 else 0
         else:
             _set_data_row(A, B, s1, P, r0, z)
             _set_data_row(A, B, s1 + 1, P, i, z)
@@ -765,19 +765,16 @@ def _sweep_fast(P, z, V, Va, W, Wa, sub, ns, Qb, nq, vol, A, B, s1, perms, psign
                 _set_unit_row(A, B, s1 + 1, jref)
                 h = 0 if det_sign(A, B, d, perms, psigns) == sref else 1
         half[t] = h
-        x = 0.0
-        for c in range(d):
-            x += e1[c] * V[i, c]
-        y = det * ivol
-        if h == 1:
-            x = -x
-            y = -y
-        if y < 0.0:
-            y = 0.0
-        if x >= 0.0:
-            ang = y / (x + y) if x + y > 0.0 else 0.0
-        else:
-            ang = 1.0 - x / (y - x)
+        x = e10 * V[i, 0] + e11 * V[i, 1] + e12 * V[i, 2]
+        if d == 4:
+            x += e13 * V[i, 3]
+        sg = 1.0 - 2.0 * h
+        x *= sg
+        y = max(det * ivol * sg, 0.0)
+        # diamond angle in [0, 2): y / (|x| + y) for x >= 0, 2 - that for x < 0
+        den = abs(x) + y
+        pa = y / den if den > 0.0 else 0.0
+        ang = pa if x >= 0.0 else 2.0 - pa
         if not (ang >= 0.0 and ang <= 2.0):  # NaN from under/overflow: any key is correct
             ang = 0.0
         key[t] = 2.0 * h + ang
