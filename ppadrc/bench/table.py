@@ -60,8 +60,8 @@ def cell_rows(result: dict[str, Any]) -> list[str]:
             check = f"unchecked: {dep['skipped']}"
         if c.get("degenerate"):
             check += f"; {c['degenerate']} declared DegenerateInputError"
-        method = dep.get("method", "–")
-        if method == "certified_bounds" and dep.get("count"):
+        method = dep.get("method", "–") if dep.get("count") else "–"
+        if method == "certified_bounds":
             if dep.get("exact") == dep["count"]:
                 method = "exact (bounds met)"
             else:
