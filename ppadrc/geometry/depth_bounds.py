@@ -8,11 +8,13 @@ floating point only proposes candidates:
 
 * **lower** (disjoint simplices): if S_1, ..., S_k are disjoint subsets of X with q in conv(S_j),
   every closed halfspace containing q contains a point of each S_j, so depth >= k. Points equal
-  to q are one-point subsets. The rest is packed greedily: an LP (HiGHS dual simplex) proposes a
-  basic solution of {lambda >= 0, sum lambda = 1, sum lambda_i (x_i - q) = 0} on the remaining
-  points (at most d + 1 non-zeros); its support is verified exactly (an exact basic solution of
-  the support's system with lambda >= 0, :func:`convex_combination`) and removed; a step that
-  does not verify ends the packing (the bound stays valid, only less tight).
+  to q are one-point subsets. The rest is packed greedily: non-negative least squares on growing
+  random samples of the remaining points, then an LP (HiGHS dual simplex) on all of them,
+  propose a (basic) solution of {lambda >= 0, sum lambda = 1, sum lambda_i (x_i - q) = 0} with
+  at most d + 1 non-zeros; its support is verified exactly (an exact basic solution of the
+  support's system with lambda >= 0 in integer arithmetic, :func:`convex_combination`) and
+  removed; a step that does not verify ends the packing (the bound stays valid, only less
+  tight). At most about n / (d + 1) subsets fit, so this bound is weak for deep points.
 * **upper** (one halfspace): for any u != 0 the closed halfspace {x : u.(x - q) >= 0} contains q,
   so depth <= #{i : u.(x_i - q) >= 0}. Candidates: q - x_i (at most 256), q - mean,
   +-coordinate axes, +-principal axes, random directions, then a random local search, all
@@ -27,14 +29,14 @@ floating point only proposes candidates:
   small enough to afford it. Used when it beats the simplex packing.
 * **exact by subset enumeration** (small cells): depth(q) = min{|R| : q not in conv(X \\ R)}
   (a closed halfspace with q and only the points R separates q from X \\ R strictly, and
-  conversely). Every R with |R| < lower is settled (it cannot meet all disjoint simplices); for
+  conversely). Every R with |R| < lower is settled (depth >= lower); for
   k = lower, lower + 1, ..., upper - 1 every R of size k is checked: R missing a known verified
   simplex is settled; otherwise an LP proposes either a simplex of X \\ R around q (verified
   exactly, added to the known ones) or a strictly separating u (verified exactly: every
   u.(x - q) < 0 on X \\ R, so the closed halfspace holds at most k points: upper = its exact
-  count). All R of size k settled raises lower to k + 1. Run only while the number of subsets to
-  visit stays within ``exact_budget``; a step that verifies neither way stops it, keeping the
-  bracket proved so far.
+  count). All R of size k settled raises lower to k + 1. Level k runs only if its C(n, k)
+  subsets fit in what is left of ``exact_budget``; a step that verifies neither way (q within
+  rounding of the hull of X \\ R) stops it, keeping the bracket proved so far.
 
 lower == upper means the depth is exact. Nothing here is an estimate: every reported bound has
 its certificate (:class:`Bracket`), which :func:`verify_bracket` re-checks independently.
@@ -72,7 +74,8 @@ class Bracket:
     """Certified bracket of one query: ``lower <= depth(q; X) <= upper``.
 
     subsets: disjoint index tuples S_j with q in conv(X[S_j]) (the lower bound's certificate,
-    len(subsets) <= lower; ``lower`` exceeds it only after the exact enumeration).
+    len(subsets) <= lower; ``lower`` exceeds it only after the exact enumeration or with the
+    group depths).
     weights: exact convex weights (Fractions) of each subset (sum 1, >= 0, sum w x = q).
     direction: u with #{i : u.(x_i - q) >= 0} == ``upper_count`` (None if upper came from n).
     method: "exact" when lower == upper, else "certified_bounds".
