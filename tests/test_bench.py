@@ -450,6 +450,8 @@ def test_cli_tiny_run_writes_outputs(tmp_path, capsys):
     assert main(argv) == 0
     summary = json.loads(capsys.readouterr().out)
     assert summary["schema"] == "ppadrc.bench_summary/v1" and summary["refuted"] == []
+    assert summary["depth_methods"]["exact"] == 2 and summary["checks"] == {"consistent": 2}
+    assert summary["undetermined"] == [] and summary["not_applicable"] == 0
     data = json.loads((out / "bench.json").read_text())
     assert data["schema"] == "ppadrc.bench/v2" and len(data["cells"]) == 2
     assert (out / "bench.md").read_text().startswith("# ppadrc bench")

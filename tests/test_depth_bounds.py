@@ -29,11 +29,11 @@ def exact_depth(X: np.ndarray, q: np.ndarray) -> int:
 
 
 @st.composite
-def point_sets(draw, dims=(1, 2, 3, 4), max_n=14, scales=(1.0, 2.0**-40, 0.1, 1e5)):
+def point_sets(draw, dims=(1, 2, 3, 4), max_n=14, scales=(1.0, 2.0**-40, 0.1, 1e5), min_n=1):
     """Small grid point sets (duplicates, collinear/coplanar subsets come for free), optionally
     flattened onto a hyperplane, scaled; q a data point, a midpoint, a grid point or far out."""
     d = draw(st.sampled_from(dims))
-    n = draw(st.integers(1, max_n))
+    n = draw(st.integers(min_n, max_n))
     coord = st.integers(-3, 3)
     X = np.array(draw(st.lists(st.tuples(*[coord] * d), min_size=n, max_size=n)), float)
     if d >= 2 and draw(st.booleans()):
@@ -114,6 +114,16 @@ def test_d6_gaussian_bracket_is_certified_and_informative():
     assert all(len(s) <= 7 for s in b.subsets)
     assert b.lower >= 20 and b.upper <= 150  # the bracket is not vacuous (n = 300)
     assert halfspace_count(X, q, b.direction) == b.upper
+
+
+@given(point_sets(dims=(4,), min_n=31, max_n=45))
+def test_group_depths_on_degenerate_grid_sets_in_4d(case):
+    """n > GROUP_SIZE[4] = 30: the group-depth bound runs on duplicates, coplanar sets and
+    queries on data points; the bracket still contains the exact depth and re-verifies."""
+    X, q, _ = case
+    (b,) = depth_brackets(X, q)
+    assert b.lower <= exact_depth(X, q) <= b.upper
+    assert verify_bracket(X, q, b)
 
 
 @pytest.mark.parametrize("d, n", [(3, 600), (4, 100)])
