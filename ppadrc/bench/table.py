@@ -93,8 +93,9 @@ def to_markdown(result: dict[str, Any], exponents: list[dict[str, Any]] | None =
         "(time.perf_counter; median and interquartile range over the repeats, warm-up call "
         "apart). Depths are Tukey depths of the returned points as fractions of n: exact "
         "(halfspace_depth) where affordable, else a certified bracket [lower, upper] "
-        "(depth_bounds: disjoint simplices around the point, one exactly counted halfspace; "
-        "column 'depth' says which and how many points are exact).",
+        "(depth_bounds: disjoint verified simplices around the point or, in d <= 4, exact "
+        "depths summed over a partition into small groups, below; one exactly counted closed "
+        "halfspace above; column 'depth' says which and how many points are exact).",
         "",
         "## Side by side",
         "",
