@@ -42,6 +42,7 @@ def cmd_attack(args: argparse.Namespace) -> dict[str, Any]:
         rows=args.rows,
         observes=args.observes,
         progress=not args.no_progress,
+        checkpoint=args.checkpoint,
     )
     summary["out"] = str(args.out)
     summary["replay"] = (
@@ -91,6 +92,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     )
     s.add_argument("--out", required=True, help="best adversary as a scenario FILE.json")
     s.add_argument("--summary", default=None, help="also write the JSON summary here")
+    s.add_argument(
+        "--checkpoint",
+        default=None,
+        metavar="DIR",
+        help="store every evaluation in DIR/attack_checkpoint.json; rerunning the same command "
+        "resumes from it (same result as an uninterrupted run)",
+    )
     s.add_argument("--json", action="store_true", help="JSON only (no text line on stderr)")
     s.add_argument("--no-progress", action="store_true")
     s.set_defaults(func=cmd_attack)

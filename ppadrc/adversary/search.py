@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import copy
 import hashlib
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -35,6 +36,7 @@ from ..errors import DegenerateInputError, ParameterError
 from ..faults import FAULT_KINDS, OBSERVES, linear_from_theta, linear_theta_size
 from ..geometry.hull import diameter
 from ..scenario import Scenario
+from .checkpoint import AttackCheckpoint
 from .objectives import Objective, get_objective
 
 SCHEMA = "ppadrc.attack/v1"
@@ -172,13 +174,17 @@ def attack(
     observes: str = "transmitted",
     sigma0: float = 1.0,
     progress: bool = False,
+    checkpoint: str | Path | None = None,
 ) -> tuple[Scenario, dict[str, Any]]:
     """Search the ``linear`` family for the adversary maximising ``objective`` and confirm it
     against :func:`builtin_strategies` on fresh runs (module docstring).
 
     Returns (best scenario: ``sc`` with the best strategy, replayable data; the JSON summary
     ``ppadrc.attack/v1``). ParameterError names ``objective``, ``budget``, ``runs``,
-    ``search_runs``, ``seed``, ``alpha``, ``rows``, ``observes``, ``sigma0`` or ``faulty.count``.
+    ``search_runs``, ``seed``, ``alpha``, ``rows``, ``observes``, ``sigma0``, ``faulty.count`` or
+    ``checkpoint``. ``checkpoint``: a directory where every evaluation and confirmation is stored
+    as it completes; an interrupted call with the same arguments resumes from it and returns
+    the same result (:mod:`ppadrc.adversary.checkpoint`).
     """
     obj = get_objective(objective)
     budget = _check_int("budget", budget, 1)
@@ -201,6 +207,21 @@ def attack(
 
     from tqdm.auto import tqdm
 
+    ck = AttackCheckpoint(
+        checkpoint,
+        {
+            "scenario": sc.to_json(),
+            "objective": obj.name,
+            "runs": runs,
+            "search_runs": search_runs,
+            "seed": seed,
+            "alpha": alpha,
+            "rows": rows,
+            "observes": observes,
+            "sigma0": float(sigma0),
+            "cma_version": cma.__version__,
+        },
+    )
     es = cma.CMAEvolutionStrategy(
         np.zeros(fam.n),
         float(sigma0),
@@ -216,12 +237,15 @@ def attack(
         fs = []
         for z in zs:
             strat = fam.strategy(z)
-            try:
-                _, xi = evaluate(sc, strat, obj, seed, search_idx)
-                v = obj.value(sc, xi)
-            except DegenerateInputError:
-                v = None
-                failed += 1
+            known, v = ck.stored(len(history), z)
+            if not known:
+                try:
+                    _, xi = evaluate(sc, strat, obj, seed, search_idx)
+                    v = obj.value(sc, xi)
+                except DegenerateInputError:
+                    v = None
+                ck.add(z, v)
+            failed += v is None
             history.append(v)
             if v is not None and (best is None or v > best[0]):
                 best = (v, strat)
@@ -241,17 +265,28 @@ def attack(
     B = len(builtins)
     a_best, a_each = alpha / 2, bonferroni(alpha / 2, B)
     fbar = tqdm(total=B + 1, desc="confirm (fresh runs)", disable=not progress, unit="strategy")
-    best_finals, best_xi = evaluate(sc, best[1], obj, seed, fresh_idx)
+    key = f"best@{budget}"
+    if ck.confirmed(key) is None:
+        best_finals, best_xi = evaluate(sc, best[1], obj, seed, fresh_idx)
+        ck.add_confirmed(key, {"xi": best_xi, "finals_sha256": finals_digest(best_finals)})
+    best_xi = np.asarray(ck.confirmed(key)["xi"], dtype=np.float64)
+    best_digest = ck.confirmed(key)["finals_sha256"]
     fbar.update(1)
     best_lower = obj.lower(sc, best_xi, a_best)
     rows_out = []
     for label, strat in builtins:
-        try:
-            _, xi = evaluate(sc, strat, obj, seed, fresh_idx)
-        except DegenerateInputError as exc:
-            rows_out.append({"label": label, "strategy": strat, "error": str(exc)[:300]})
+        if ck.confirmed(label) is None:
+            try:
+                _, xi = evaluate(sc, strat, obj, seed, fresh_idx)
+                ck.add_confirmed(label, {"xi": xi})
+            except DegenerateInputError as exc:
+                ck.add_confirmed(label, {"error": str(exc)[:300]})
+        done = ck.confirmed(label)
+        if "error" in done:
+            rows_out.append({"label": label, "strategy": strat, "error": done["error"]})
             fbar.update(1)
             continue
+        xi = np.asarray(done["xi"], dtype=np.float64)
         up = obj.upper(sc, xi, a_each)
         rows_out.append(
             {
@@ -271,7 +306,7 @@ def attack(
     fresh = {
         **_summary(sc, obj, best_xi, alpha),
         "lower_at_alpha_2": best_lower,
-        "finals_sha256": finals_digest(best_finals),
+        "finals_sha256": best_digest,
     }
     vals = [v for v in history if v is not None]
     summary: dict[str, Any] = {
