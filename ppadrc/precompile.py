@@ -46,20 +46,25 @@ def _set2d():
 
 
 def _job_depth2d() -> None:
-    """Exact 2-D depth: ``_depth2d_one`` (and ``depth2d_one``, the subnormal-output branch of
-    ``centerpoint_2d_certified``), with the argument types ``centerpoint2d_full`` passes."""
+    """The exact predicates' users: ``_depth2d_one`` (and ``depth2d_one``, the subnormal-output
+    branch of ``centerpoint_2d_certified``) and the double-double membership test
+    ``_in_region_dd``, which share the exact determinant-sign machinery (compiled once here),
+    with the argument types ``centerpoint2d_full`` passes."""
     from .geometry.depth import _depth2d_one, depth2d_one
+    from .geometry.exact2d import _in_region_dd
 
-    px, py, m, _, _, idx, ang, half, *_ = _set2d()
-    _depth2d_one(px[:m].copy(), py[:m].copy(), 0.0, 0.0, idx, ang, half)
+    px, py, m, k, _, idx, ang, half, nl, nr, _ = _set2d()
+    x, y = px[:m].copy(), py[:m].copy()
+    _depth2d_one(x, y, 0.0, 0.0, idx, ang, half)
     depth2d_one(np.column_stack([px, py])[:m].copy(), 0.0, 0.0)
+    _in_region_dd(x, y, m, k, nl, nr, np.zeros(2), np.zeros(2))
 
 
 def _job_region2d() -> None:
-    """The depth-region machinery ``centerpoint2d_full`` calls besides the depth: frame, box,
-    clipping, the double-double membership test and the rational / box last resorts."""
+    """The depth-region machinery ``centerpoint2d_full`` calls besides the exact predicates:
+    frame, box, clipping and the rational / box last resorts."""
     from .geometry._certify import _rational_or_box
-    from .geometry.exact2d import _box, _clip_pass, _frame2, _in_region_dd
+    from .geometry.exact2d import _box, _clip_pass, _frame2
 
     px, py, m, k, ws, _, _, _, nl, nr, _ = _set2d()
     x, y = px[:m].copy(), py[:m].copy()
@@ -68,7 +73,6 @@ def _job_region2d() -> None:
     nv = _box(w, ws[0], ws[1])
     _clip_pass(x, y, fx, fy, m, k, nl, nr, np.bool_(False), ws[0].copy(), ws[1].copy(),
                ws[2].copy(), ws[3].copy(), ws[4].copy(), nv, 0.0)  # fmt: skip
-    _in_region_dd(x, y, m, k, nl, nr, np.zeros(2), np.zeros(2))
     z = np.zeros(2)
     _rational_or_box(np.column_stack([x, y]), m, k, z, z)
 
