@@ -106,6 +106,16 @@ def constraints(X: list[list[int]], k: int) -> list[tuple[list[int], int]] | Non
                     pos += 1
                 elif t < 0:
                     neg += 1
+        elif d == 2:
+            n0, n1 = n
+            x = X[S[0]]
+            beta = n0 * x[0] + n1 * x[1]
+            for x in X:
+                t = n0 * x[0] + n1 * x[1] - beta
+                if t > 0:
+                    pos += 1
+                elif t < 0:
+                    neg += 1
         else:
             beta = sum(a * b for a, b in zip(n, X[S[0]]))
             for q in range(m):
@@ -145,6 +155,12 @@ def _solve(cons, T, d: int) -> tuple[int, list[int]] | None:
         c20 = _cross_int(n2, n0)
         c01 = _cross_int(n0, n1)
         num = [b[0] * c12[j] + b[1] * c20[j] + b[2] * c01[j] for j in range(3)]
+    elif d == 2:  # Cramer's rule written out: the same integers as the general branch
+        (a0, a1), (c0, c1) = (cons[i][0] for i in T)
+        D0 = a0 * c1 - a1 * c0
+        if D0 == 0:
+            return None
+        num = [b[0] * c1 - a1 * b[1], a0 * b[1] - b[0] * c0]
     else:
         N = [cons[i][0] for i in T]
         D0 = _det(N)
@@ -361,7 +377,7 @@ def region_vertex(P: np.ndarray, k: int, hint: np.ndarray) -> list[Fraction] | N
 
     def dist(c):  # squared distance (units of P) from the hint to the hyperplane, rounded
         n, beta = c
-        r = sum(a * h for a, h in zip(n, Hn)) - beta
+        r = sum([a * h for a, h in zip(n, Hn)]) - beta
         # int / int is correctly rounded, as float(Fraction(r**2, ...)) is
         return (r * r) / (sum(a * a for a in n) << (2 * shift))
 
@@ -390,8 +406,9 @@ def region_vertex(P: np.ndarray, k: int, hint: np.ndarray) -> list[Fraction] | N
             D0, num = sol
             # exact membership: n . (num / D0) >= beta  <=>  n . num >= beta * D0
             inside = True
+            u0, u1 = num  # d = 2 here (d = 3 is _search3)
             for pos, (n, beta) in enumerate(check):
-                if sum(a * v for a, v in zip(n, num)) < beta * D0:
+                if n[0] * u0 + n[1] * u1 < beta * D0:
                     inside = False
                     if pos:
                         check.insert(0, check.pop(pos))
