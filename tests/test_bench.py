@@ -279,6 +279,40 @@ def test_v1_spec_json_is_read_with_defaults():
     assert spec.bounds_exact_budget == BenchSpec().bounds_exact_budget
 
 
+def test_timed_out_repeats_keep_the_warm_up_depth():
+    import dataclasses
+    import time as _time
+
+    calls = {"n": 0}
+
+    def fast_then_slow(points, rng):
+        calls["n"] += 1
+        if calls["n"] > 1:  # every timed repeat runs into the 0.3 s call_timeout
+            t0 = _time.perf_counter()
+            while _time.perf_counter() - t0 < 5.0:
+                pass
+        return points.mean(axis=0), {}
+
+    alg = dataclasses.replace(_fake("fake-late"), compute=fast_then_slow)
+    spec = BenchSpec(
+        algorithms=("fake-late",),
+        dims=(2,),
+        ns=(9,),
+        distributions=("gaussian",),
+        repeats=2,
+        crosscheck=(),
+        baseline=(),
+        call_timeout=0.3,
+    )
+    (c,) = run_bench(spec, progress=False, extra_algorithms={"fake-late": alg})["cells"]
+    assert c["timeouts"] == 1 and c["time"]["n"] == 0
+    assert c["depth_source"].startswith("warm-up call") and c["depth"]["count"] == 1
+    from ppadrc.bench.cases import WARMUP
+
+    warm = make_points("gaussian", 9, 2, spec.seed, WARMUP)
+    assert c["depth"]["min"] == int(halfspace_depth(warm, warm.mean(axis=0))[0])
+
+
 # -- planted below-guarantee results ---------------------------------------------------------
 def _first_point(points, rng):
     return points[0].copy(), {}

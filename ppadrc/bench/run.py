@@ -13,7 +13,8 @@ For each cell (n ascending within (algorithm, d, distribution)):
    stopped early (and said so) once they used repeats * max_call_seconds or one ran past
    ``call_timeout`` (interrupted, recorded as a timeout); a call raising
    ``DegenerateInputError`` is counted as a declared refusal and not in the time statistics;
-4. the depth of every returned point, exact (``halfspace_depth``) where affordable, else a
+4. the depth of every returned point (the warm-up call's point when no timed call returned
+   one, ``depth_source``), exact (``halfspace_depth``) where affordable, else a
    certified bracket lower <= depth <= upper (``depth_bounds``; ``depth.method`` says which),
    min / median as fractions of n beside g(n, d)/n (with its probability) and ceil(n/(d+1))/n;
 5. batched throughput where the algorithm has ``compute_batch``;
@@ -134,9 +135,10 @@ def run_cell(
     call = _caller(alg)
     warm_limit = spec.warmup_timeout if first else spec.call_timeout
     cell["slowest_call_s"] = 0.0
+    warm_point = None
     try:
         warm = make_points(dist, n, d, spec.seed, WARMUP)
-        _, cell["warmup_s"] = timed_limited(lambda: call(warm, 0), warm_limit)
+        warm_point, cell["warmup_s"] = timed_limited(lambda: call(warm, 0), warm_limit)
     except ParameterError as exc:
         cell.update(status="skipped", skip_reason=f"algorithm refused: {exc}"[:300])
         return cell, None, ([], [])
@@ -186,6 +188,11 @@ def run_cell(
         cell["degenerate_example"] = degenerate[0]
         # time until the declared refusal (not in ``time``: no point was returned)
         cell["refusal_time"] = summarize_times(refusal_times)
+    if not centres and warm_point is not None:
+        # no timed call returned a point (timeouts, refusals): the warm-up call's point is
+        # still an output of the algorithm on an input of the cell; its depth is evaluated
+        sets, seeds, centres = [warm], [0], [np.asarray(warm_point, dtype=np.float64)]
+        cell["depth_source"] = "warm-up call (no timed call returned a point)"
     method, why = depth_method(spec, n, d)
     lower: list[int] = []
     upper: list[int] = []

@@ -60,6 +60,8 @@ def cell_rows(result: dict[str, Any]) -> list[str]:
             check = f"unchecked: {dep['skipped']}"
         if c.get("degenerate"):
             check += f"; {c['degenerate']} declared DegenerateInputError"
+        if c.get("depth_source"):
+            check += "; depth of the warm-up call's point (no timed call returned one)"
         method = dep.get("method", "–") if dep.get("count") else "–"
         if method == "certified_bounds":
             if dep.get("exact") == dep["count"]:
