@@ -40,6 +40,8 @@ _FAST_BOUND = {3: (4.0 * 3 + 2.0 * 6 + 4.0) * 2.0**-53, 4: (4.0 * 4 + 2.0 * 24 +
 _UFLOW_F = 2.0**-1000
 # most iterations of the float search for a separating direction (``_separator_bound``)
 SEP_ITERS_MAX = 200
+# fewest direction groups on a great circle for which ``_max_window`` replaces the two-pointer
+WINDOW_CERT_MIN = 32
 
 
 def _prepare(points, queries) -> tuple[np.ndarray, np.ndarray]:
@@ -883,7 +885,19 @@ def _sweep_fast(P, z, V, Va, W, Wa, sub, ns, Qb, nq, vol, A, B, s1, perms, psign
         pre[t + 1] += pre[t]
     for t in range(ng):
         pre[ng + t + 1] = pre[ng + t] + (pre[t + 1] - pre[t])
-    best = _max_window(W, Wa, V, Va, rep, pre, gkey, gb, ng, bc, A, B, s1, P, z, perms, psigns)
+    if ng >= WINDOW_CERT_MIN:
+        best = _max_window(W, Wa, V, Va, rep, pre, gkey, gb, ng, bc, A, B, s1, P, z, perms, psigns)
+        return ns - best
+    best = 0  # few groups: the plain two-pointer (about 2 ng exact predicates) is cheaper
+    b = 0
+    for a in range(ng):
+        if b < a + 1:
+            b = a + 1
+        while b < a + ng and _tpos(W, Wa, V, Va, rep, ng, a, b, bc, A, B, s1, P, z, perms, psigns):
+            b += 1
+        w = pre[b] - pre[a]
+        if w > best:
+            best = w
     return ns - best
 
 
