@@ -1,7 +1,8 @@
-"""``ppadrc bench``: centerpoint algorithms' time and achieved exact depth, side by side.
+"""``ppadrc bench``: centerpoint algorithms' time and proved achieved depth, side by side.
 
 Modules: ``spec`` (the benchmark as data), ``cases`` (deterministic point sets), ``timing``,
-``depth_eval`` (exact depths), ``guarantee`` (claim checks and reports), ``baseline`` (LP per
+``depth_eval`` (exact depths where affordable, else certified brackets from
+``ppadrc.geometry.depth_bounds``), ``guarantee`` (claim checks and reports), ``baseline`` (LP per
 call), ``crosscheck`` (data-depth and baseline ratios), ``run``, ``table`` (Markdown), ``plots``,
 ``cli``.
 """
