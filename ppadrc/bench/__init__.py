@@ -7,7 +7,27 @@ call), ``crosscheck`` (data-depth and baseline ratios), ``run``, ``table`` (Mark
 ``cli``.
 """
 
-from .run import SCHEMA, run_bench
-from .spec import DISTRIBUTIONS, BenchSpec, validate
+from __future__ import annotations
 
-__all__ = ["SCHEMA", "DISTRIBUTIONS", "BenchSpec", "run_bench", "validate"]
+import importlib
+from typing import Any
+
+#: public name -> submodule defining it (imported on first use, PEP 562: ``ppadrc --help`` and
+#: subcommands that do not need this package's heavy dependencies stay quick to start)
+_LAZY = {
+    "SCHEMA": ".run",
+    "run_bench": ".run",
+    "DISTRIBUTIONS": ".spec",
+    "BenchSpec": ".spec",
+    "validate": ".spec",
+}
+
+__all__ = list(_LAZY)
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        value = getattr(importlib.import_module(_LAZY[name], __name__), name)
+        globals()[name] = value  # later lookups skip this hook
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

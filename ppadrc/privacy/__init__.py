@@ -8,23 +8,34 @@ choices that break the coupling), ``exact`` (exact D_α and the bound's loosenin
 (Lemma 6 vs tight Gaussian-DP composition, CGP→DP), ``cli`` (``ppadrc privacy ...``).
 """
 
-from .auditors import METHODS, AuditResult, audit, paper_fit
-from .coupling import CouplingReport, check_coupling
-from .dp import DPReport, dp_report
-from .exact import ExactResult, exact_divergence
-from .pair import ConfigPair, check_order
+from __future__ import annotations
 
-__all__ = [
-    "METHODS",
-    "AuditResult",
-    "ConfigPair",
-    "DPReport",
-    "audit",
-    "dp_report",
-    "paper_fit",
-    "CouplingReport",
-    "ExactResult",
-    "check_coupling",
-    "check_order",
-    "exact_divergence",
-]
+import importlib
+from typing import Any
+
+#: public name -> submodule defining it (imported on first use, PEP 562: ``ppadrc --help`` and
+#: subcommands that do not need this package's heavy dependencies stay quick to start)
+_LAZY = {
+    "METHODS": ".auditors",
+    "AuditResult": ".auditors",
+    "audit": ".auditors",
+    "paper_fit": ".auditors",
+    "CouplingReport": ".coupling",
+    "check_coupling": ".coupling",
+    "DPReport": ".dp",
+    "dp_report": ".dp",
+    "ExactResult": ".exact",
+    "exact_divergence": ".exact",
+    "ConfigPair": ".pair",
+    "check_order": ".pair",
+}
+
+__all__ = list(_LAZY)
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        value = getattr(importlib.import_module(_LAZY[name], __name__), name)
+        globals()[name] = value  # later lookups skip this hook
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
