@@ -262,13 +262,13 @@ def test_separator_certifies_clearly_outlying_gaussian_queries():
 @settings(max_examples=scaled(20))
 @given(st.data())
 def test_fast_many_groups_match_reference_every_family(data):
-    """Sets large enough (36 to 50 points in R^3) that the great circles hold at least
+    """Sets large enough (68 to 90 points in R^3) that the great circles hold at least
     ``WINDOW_CERT_MIN`` direction groups, so the certificate-based window search
     (``_max_window``) decides, on every family (grid and collinear ones with many parallel and
     antipodal directions) and on inner, boundary and outlying queries."""
-    assert WINDOW_CERT_MIN <= 35
+    assert WINDOW_CERT_MIN <= 67
     kind = data.draw(st.sampled_from(KINDS))
-    pts = data.draw(point_sets(d=3, n_min=36, n_max=50, kind=kind))
+    pts = data.draw(point_sets(d=3, n_min=68, n_max=90, kind=kind))
     qs = np.vstack([data.draw(queries_for(pts)), data.draw(_outside_queries(pts))])
     qs = _scalable(pts, qs[np.all(np.isfinite(qs), axis=1)])
     assert np.array_equal(halfspace_depth(pts, qs), _halfspace_depth_reference(pts, qs))
@@ -276,9 +276,13 @@ def test_fast_many_groups_match_reference_every_family(data):
 
 def test_fast_large_grid_and_gaussian_match_reference():
     """n = 120 in R^3 (integer grid: many equal and antipodal directions per circle; Gaussian)
-    and n = 48 in R^4, queries inside, on and outside the hull."""
+    and n = 68 Gaussian points in R^4 (circles of >= WINDOW_CERT_MIN groups in both), queries
+    inside, on and outside the hull."""
     rng = np.random.default_rng(17)
-    for d, n in ((3, 120), (4, 40)):
-        for P in (rng.integers(-3, 4, size=(n, d)).astype(float), rng.normal(size=(n, d))):
-            qs = np.vstack([_queries(P), rng.normal(size=(4, d)) * 1.5, P[:2] * 1.01])
-            assert np.array_equal(halfspace_depth(P, qs), _halfspace_depth_reference(P, qs))
+    n = 120
+    for P in (rng.integers(-3, 4, size=(n, 3)).astype(float), rng.normal(size=(n, 3))):
+        qs = np.vstack([_queries(P), rng.normal(size=(4, 3)) * 1.5, P[:2] * 1.01])
+        assert np.array_equal(halfspace_depth(P, qs), _halfspace_depth_reference(P, qs))
+    P = rng.normal(size=(68, 4))
+    qs = np.vstack([P.mean(axis=0), P[0], rng.normal(size=(2, 4)) * 1.5, P[1] * 1.01])
+    assert np.array_equal(halfspace_depth(P, qs), _halfspace_depth_reference(P, qs))

@@ -41,7 +41,7 @@ _UFLOW_F = 2.0**-1000
 # most iterations of the float search for a separating direction (``_separator_bound``)
 SEP_ITERS_MAX = 200
 # fewest direction groups on a great circle for which ``_max_window`` replaces the two-pointer
-WINDOW_CERT_MIN = 32
+WINDOW_CERT_MIN = 64
 
 
 def _prepare(points, queries) -> tuple[np.ndarray, np.ndarray]:
@@ -893,8 +893,21 @@ def _sweep_fast(P, z, V, Va, W, Wa, sub, ns, Qb, nq, vol, A, B, s1, perms, psign
     for a in range(ng):
         if b < a + 1:
             b = a + 1
-        while b < a + ng and _tpos(W, Wa, V, Va, rep, ng, a, b, bc, A, B, s1, P, z, perms, psigns):
-            b += 1
+        while b < a + ng:
+            ia = rep[a]
+            ib = rep[b - ng] if b >= ng else rep[b]
+            det, perm = _fdp(W, Wa, V, Va, ia, ib, d)
+            bnd = bc * perm + _UFLOW_F
+            if det > bnd:
+                sg = 1
+            elif det < -bnd:
+                sg = -1
+            else:
+                sg = _sdet_exact(A, B, s1, P, ia, ib, z, perms, psigns)
+            if sg > 0:
+                b += 1
+            else:
+                break
         w = pre[b] - pre[a]
         if w > best:
             best = w
