@@ -10,12 +10,14 @@ x_i(t+1) = fl(γ s + (1 − γ) x) (``update_rounding_bound``), and such points 
 
 from __future__ import annotations
 
+import json
 import math
 from fractions import Fraction
+from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import Phase, event, given, settings
+from hypothesis import Phase, event, example, given, settings
 from hypothesis import strategies as st
 
 from conftest import examples, scaled
@@ -135,8 +137,21 @@ def _pairs() -> list[tuple[int, str]]:
 TVERBERG_STOPS = pytest.mark.xfail(
     strict=True,
     raises=AssertionError,
-    reason="finding: tverberg stops on sets where a double of depth g exists (d = 3, 4)",
+    reason="finding: tverberg stops on sets where a double of depth g exists (d = 3, 4); "
+    "d = 3 pinned: tests/data/tverberg_stop_d3.json",
 )
+
+#: the first failing example of the d = 3 case, pinned (``@example``): which examples the search
+#: generates depends on the Hypothesis version and on the test's source, so without it the
+#: strict xfail would hinge on the search finding the case again
+_PINNED_DATA = Path(__file__).parent / "data" / "tverberg_stop_d3.json"
+
+
+def _pinned_examples(d: int, alg: str) -> list[tuple[Scenario, int]]:
+    if (d, alg) != (3, "tverberg"):
+        return []
+    data = json.loads(_PINNED_DATA.read_text())
+    return [(Scenario.from_json(data["scenario"]), int(data["seed"]))]
 
 
 def _param(d: int, alg: str):
@@ -231,6 +246,8 @@ def test_noise_free_runs_stay_in_the_normal_hull(d, alg):
             kernel_tol = dynamics.ROUNDING_TOL_REL * max(1.0, f_max / x_max)
         assert_in_hull_exactly_or_within_rounding(sc.initial_states, pts, t_all, kernel_tol)
 
+    for sc_pinned, seed_pinned in _pinned_examples(d, alg):
+        check = example(sc_pinned, seed_pinned)(check)
     check()
 
 
