@@ -516,6 +516,19 @@ class Transcript:
     depth_kind: str = "exact"
 
 
+def work_buffers_2d(cap: int) -> tuple[np.ndarray, ...]:
+    """The 2-D centerpoint kernel's work buffers for sets of up to ``cap`` points, as
+    ``run_kernel_2d`` allocates them: (ws, idx, ang, half, nl, nr)."""
+    return (
+        np.empty((5, 4 + cap * (cap - 1))),
+        np.empty(cap, dtype=np.int64),
+        np.empty(cap),
+        np.empty(cap, dtype=np.int64),
+        np.zeros((cap, cap), dtype=np.int64),
+        np.zeros((cap, cap), dtype=np.int64),
+    )
+
+
 def centerpoint_of_received_set(
     points: np.ndarray, centerpoint_depth: str | None = None
 ) -> tuple[np.ndarray, int, int, float, float]:
@@ -533,19 +546,8 @@ def centerpoint_of_received_set(
     m, d = pts.shape
     s = np.empty(d)
     if d == 2:
-        cap = m
         dep, viol, scale, k = centerpoint_2d(
-            pts.copy(),
-            m,
-            np.empty((5, 4 + cap * (cap - 1))),
-            np.empty(cap, dtype=np.int64),
-            np.empty(cap),
-            np.empty(cap, dtype=np.int64),
-            np.zeros((cap, cap), dtype=np.int64),
-            np.zeros((cap, cap), dtype=np.int64),
-            np.empty(cap),
-            np.empty(cap),
-            s,
+            pts.copy(), m, *work_buffers_2d(m), np.empty(m), np.empty(m), s
         )
     else:
         dep, k, viol = centerpoint_3d(pts.copy(), m, s)

@@ -29,18 +29,15 @@ import numpy as np
 def _set2d():
     """A small scaled 2-D set (m = 5 of cap = 6 rows) and the work buffers the kernel allocates,
     with the kernel's types: (px, py, m, k, ws, idx, ang, half, nl, nr, cert)."""
-    cap, m = 6, 5
+    from .dynamics import work_buffers_2d
+
+    m = 5
     return (
         np.array([-0.5, 0.25, 0.5, -0.25, 0.0, 0.0]),
         np.array([-0.5, -0.25, 0.5, 0.25, 0.125, 0.0]),
         m,
         (m + 2) // 3,
-        np.empty((5, 4 + cap * (cap - 1))),
-        np.empty(cap, dtype=np.int64),
-        np.empty(cap),
-        np.empty(cap, dtype=np.int64),
-        np.zeros((cap, cap), dtype=np.int64),
-        np.zeros((cap, cap), dtype=np.int64),
+        *work_buffers_2d(m + 1),
         np.empty((2, 2)),
     )
 

@@ -9,10 +9,9 @@ call), ``crosscheck`` (data-depth and baseline ratios), ``run``, ``table`` (Mark
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from .._lazy import lazy_getattr
 
-#: public name -> submodule defining it (imported on first use, PEP 562: ``ppadrc --help`` and
+#: public name -> submodule defining it (imported on first use: ``ppadrc --help`` and
 #: subcommands that do not need this package's heavy dependencies stay quick to start)
 _LAZY = {
     "SCHEMA": ".run",
@@ -23,11 +22,4 @@ _LAZY = {
 }
 
 __all__ = list(_LAZY)
-
-
-def __getattr__(name: str) -> Any:
-    if name in _LAZY:
-        value = getattr(importlib.import_module(_LAZY[name], __name__), name)
-        globals()[name] = value  # later lookups skip this hook
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__ = lazy_getattr(__name__, _LAZY)

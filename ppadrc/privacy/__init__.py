@@ -10,10 +10,9 @@ choices that break the coupling), ``exact`` (exact D_α and the bound's loosenin
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from .._lazy import lazy_getattr
 
-#: public name -> submodule defining it (imported on first use, PEP 562: ``ppadrc --help`` and
+#: public name -> submodule defining it (imported on first use: ``ppadrc --help`` and
 #: subcommands that do not need this package's heavy dependencies stay quick to start)
 _LAZY = {
     "METHODS": ".auditors",
@@ -31,11 +30,4 @@ _LAZY = {
 }
 
 __all__ = list(_LAZY)
-
-
-def __getattr__(name: str) -> Any:
-    if name in _LAZY:
-        value = getattr(importlib.import_module(_LAZY[name], __name__), name)
-        globals()[name] = value  # later lookups skip this hook
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__ = lazy_getattr(__name__, _LAZY)
