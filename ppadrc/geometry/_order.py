@@ -3,7 +3,8 @@
 Contract: ``sort_prefix(a, m)`` sorts a[:m] ascending in place; ``median_prefix(a, m)`` equals
 ``np.median(a[:m])`` for finite input (the middle order statistic, or the mean ``(lo + hi) / 2``
 of the two middle ones, as numpy and numba compute it); ``argsort_prefix(a, m)`` is the stable
-ascending order of a[:m] (ties by index). All three are bottom-up merge sorts.
+ascending order of a[:m] (ties by index). All three use the depth sweep's stable bottom-up
+merge sort (``depth._merge_sort_keys``).
 
 Why not ``np.sort`` / ``np.median`` / ``np.argsort`` inside ``@njit``: numba compiles its generic
 quicksort / quickselect machinery (several nested functions per dtype and per sort kind) into every
@@ -16,46 +17,20 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-
-@njit(cache=True)
-def _merge_pass(src_k, src_i, dst_k, dst_i, m, width):
-    lo = 0
-    while lo < m:
-        mid = min(lo + width, m)
-        hi = min(lo + 2 * width, m)
-        a = lo
-        b = mid
-        k = lo
-        while k < hi:
-            if b >= hi or (a < mid and not src_k[b] < src_k[a]):
-                dst_k[k] = src_k[a]
-                dst_i[k] = src_i[a]
-                a += 1
-            else:
-                dst_k[k] = src_k[b]
-                dst_i[k] = src_i[b]
-                b += 1
-            k += 1
-        lo += 2 * width
+from .depth import _merge_sort_keys
 
 
 @njit(cache=True)
 def _sorted_with_index(a, m):
-    """(keys, index): a[:m] sorted ascending, stable, with the original positions."""
-    k0 = np.empty(m)
-    i0 = np.empty(m, dtype=np.int64)
+    """(keys, index): a[:m] sorted ascending, stable, with the original positions (the depth
+    sweep's merge sort, ``depth._merge_sort_keys``)."""
+    k = np.empty(m)
+    i = np.empty(m, dtype=np.int64)
     for q in range(m):
-        k0[q] = a[q]
-        i0[q] = q
-    k1 = np.empty(m)
-    i1 = np.empty(m, dtype=np.int64)
-    width = 1
-    while width < m:
-        _merge_pass(k0, i0, k1, i1, m, width)
-        k0, k1 = k1, k0
-        i0, i1 = i1, i0
-        width *= 2
-    return k0, i0
+        k[q] = a[q]
+        i[q] = q
+    _merge_sort_keys(k, i, m)
+    return k, i
 
 
 @njit(cache=True)
