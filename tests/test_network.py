@@ -909,3 +909,36 @@ def test_isolated_agent_violates_the_printed_condition():
     assert not rep.ok and all(v.n_in == 0 and v.n_f == 0 for v in rep.violations)
     assert rep.n_violations == int(np.count_nonzero(net.in_degrees(seq, 5) == 0))
     assert net.check_fault_condition(seq, 5, g_exact, 2, True).ok  # m = 1 with the self point
+
+
+@given(
+    rows=st.lists(
+        st.lists(st.sampled_from([0.0, 0.25, 0.5, 0.75, 2.0]), min_size=1, max_size=9),
+        min_size=1,
+        max_size=6,
+    ).filter(lambda rs: len({len(r) for r in rs}) == 1),
+    data=st.data(),
+)
+def test_subsets_from_keys_is_the_stable_sort_prefix(rows, data):
+    """The counting kernel of ``_subsets_from_keys`` selects exactly the positions a stable
+    argsort puts first (ties, including all-equal rows, broken by position), so the random
+    graphs are the same bits as with the argsort it replaced."""
+    from ppadrc.network.generators import _subsets_from_keys
+
+    keys = np.array(rows)
+    L = keys.shape[1]
+    sizes = np.array(data.draw(st.lists(st.integers(0, L), min_size=len(rows), max_size=len(rows))))
+    order = np.argsort(keys, axis=-1, kind="stable")
+    expected = np.zeros(keys.shape, dtype=bool)
+    for r in range(keys.shape[0]):
+        expected[r, order[r, : sizes[r]]] = True
+    got = _subsets_from_keys(keys, sizes)
+    assert got.dtype == bool and got.shape == keys.shape
+    assert (got == expected).all()
+    # rows longer than the counting kernel's limit take the argsort path: same selection
+    wide = np.tile(keys, (1, 65 // L + 1))
+    order = np.argsort(wide, axis=-1, kind="stable")
+    expected = np.zeros(wide.shape, dtype=bool)
+    for r in range(wide.shape[0]):
+        expected[r, order[r, : sizes[r]]] = True
+    assert (_subsets_from_keys(wide, sizes) == expected).all()

@@ -10,6 +10,7 @@ from __future__ import annotations
 from typing import Any, Literal
 
 import numpy as np
+from numba import njit
 
 from ..errors import ParameterError
 from ._checks import (
@@ -191,12 +192,41 @@ def periodic_switching(
     return out
 
 
+#: rows up to this length take the O(L^2) counting kernel, longer ones the stable argsort
+_COUNT_MAX_LEN = 64
+
+
+@njit(cache=True)
+def _ranks_below(keys: np.ndarray, sizes: np.ndarray, out: np.ndarray) -> None:
+    """out[r, j] = (stable rank of keys[r, j] in row r) < sizes[r], the rank counted directly:
+    #{l : key_l < key_j} + #{l < j : key_l == key_j} -- position j in a stable sort of the row
+    (keys are not NaN)."""
+    R, L = keys.shape
+    for r in range(R):
+        for j in range(L):
+            kj = keys[r, j]
+            rank = 0
+            for ell in range(L):
+                kl = keys[r, ell]
+                if kl < kj or (kl == kj and ell < j):
+                    rank += 1
+            out[r, j] = rank < sizes[r]
+
+
 def _subsets_from_keys(keys: np.ndarray, sizes: np.ndarray) -> np.ndarray:
     """Bool array of ``keys``' shape: for each row (last axis), the ``sizes`` positions with the
-    smallest keys — a uniformly random subset of that size when the keys are i.i.d. uniform."""
+    smallest keys (ties by position: a stable sort) — a uniformly random subset of that size
+    when the keys are i.i.d. uniform. Keys must not be NaN."""
+    L = keys.shape[-1]
+    if 0 < L <= _COUNT_MAX_LEN and keys.size:
+        k2 = np.ascontiguousarray(keys, dtype=np.float64).reshape(-1, L)
+        s1 = np.ascontiguousarray(np.broadcast_to(sizes, keys.shape[:-1]), dtype=np.int64)
+        out = np.empty(k2.shape, dtype=np.bool_)
+        _ranks_below(k2, s1.reshape(-1), out)
+        return out.reshape(keys.shape)
     order = np.argsort(keys, axis=-1, kind="stable")
     ranks = np.empty_like(order)
-    np.put_along_axis(ranks, order, np.arange(keys.shape[-1]), axis=-1)
+    np.put_along_axis(ranks, order, np.arange(L), axis=-1)
     return ranks < sizes[..., None]
 
 
