@@ -128,6 +128,7 @@ def simulate(
     chunk: int | None = None,
     checkpoint_dir: str | os.PathLike | None = None,
     progress: bool = False,
+    prefetch: tuple[str, ...] = (),
 ) -> dict[str, np.ndarray]:
     """Final values of ``runs`` runs: dict with ``finals`` (R, n̄, d), ``n_approx`` (R,),
     ``max_violation`` (R,) (rounding-level centerpoints), ``n_relaxed`` (R,) (accepted under
@@ -140,7 +141,11 @@ def simulate(
     workers: worker processes (None: :func:`default_workers`); at most one per chunk, and a
     single chunk runs in this process. chunk: runs per chunk (None: :data:`DEFAULT_CHUNK`).
     An error in a chunk (ParameterError, HypothesisViolation, DegenerateInputError) is raised
-    here unchanged, after the chunks that completed have been stored in the checkpoint."""
+    here unchanged, after the chunks that completed have been stored in the checkpoint.
+
+    prefetch: module names the caller needs afterwards, imported in a background thread while
+    the worker processes run (this process only waits then); import errors are ignored here
+    (the caller's own import reports them)."""
     seed = check_seed(seed)
     workers = default_workers() if workers is None else workers
     chunk = DEFAULT_CHUNK if chunk is None else chunk
@@ -183,19 +188,35 @@ def simulate(
             store(*_chunk_worker((data, seed, a, b)))
     else:
         warm_up(sc, seed)
-        _run_pool(workers, [(data, seed, a, b) for a, b in todo], store)
+        _run_pool(workers, [(data, seed, a, b) for a, b in todo], store, prefetch)
     parts = [low[k] for k in sorted(low)]
     arrays["low_depth"] = np.concatenate(parts) if parts else np.zeros((0, 6), np.int64)
     return arrays
 
 
-def _run_pool(workers: int, jobs: list, store) -> None:
+def _prefetch(modules: tuple[str, ...]) -> None:
+    import importlib
+
+    for name in modules:
+        try:
+            importlib.import_module(name)
+        except Exception:  # noqa: BLE001 - the caller's own import reports it
+            pass
+
+
+def _run_pool(workers: int, jobs: list, store, prefetch: tuple[str, ...] = ()) -> None:
     """Run the chunk jobs in a process pool, storing each result as it arrives. On the first
     failed chunk: cancel what has not started, store the chunks still running that succeed,
     then re-raise the error of the failed chunk with the lowest start (unchanged: errors
-    pickle intact, see ``ppadrc.errors``). Ctrl-C cancels and re-raises at once."""
+    pickle intact, see ``ppadrc.errors``). Ctrl-C cancels and re-raises at once. ``prefetch``:
+    modules imported in a daemon thread once the jobs are submitted (the workers are forked
+    first, so they do not inherit a half-imported module)."""
+    import threading
+
     with ProcessPoolExecutor(max_workers=workers) as ex:
         futs = {ex.submit(_chunk_worker, job): job[2] for job in jobs}
+        if prefetch:
+            threading.Thread(target=_prefetch, args=(prefetch,), daemon=True).start()
         pending = set(futs)
         failed: list[tuple[int, BaseException]] = []
         try:
@@ -359,6 +380,17 @@ def load_scenario_cli(name_or_path: str) -> Scenario:
 
 def simulate_cli(args) -> dict[str, Any]:
     """``ppadrc simulate``: writes DIR/final_values.npz and DIR/summary.json; returns summary."""
+    workers = default_workers() if args.workers is None else args.workers
+    if isinstance(workers, int) and workers > 1:
+        # on a cold cache the kernel's first compile jobs start now, before the registry import
+        precompile.start_early(args.scenario)
+    try:
+        return _simulate_cli(args, workers)
+    finally:
+        precompile.stop_early()
+
+
+def _simulate_cli(args, workers: int) -> dict[str, Any]:
     sc = load_scenario_cli(args.scenario)
     changes = {}
     if args.iterations is not None:
@@ -368,7 +400,6 @@ def simulate_cli(args) -> dict[str, Any]:
     if changes:
         sc = sc.replace(**changes)
     runs = args.runs if args.runs is not None else sc.runs
-    workers = default_workers() if args.workers is None else args.workers
     chunk = DEFAULT_CHUNK if args.chunk is None else args.chunk
     if args.record_every < 0:
         raise ParameterError(
@@ -388,6 +419,7 @@ def simulate_cli(args) -> dict[str, Any]:
         chunk=chunk,
         checkpoint_dir=out / ".checkpoint",
         progress=not args.no_progress,
+        prefetch=("cvxpy", "ppadrc.geometry.hull"),  # for ``summarize``, while workers run
     )
     wall = time.perf_counter() - t0
     arrays = {

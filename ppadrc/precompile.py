@@ -138,6 +138,60 @@ def start_child(job: str) -> subprocess.Popen | None:
         return None
 
 
+#: children started by :func:`start_early`, per dimension, adopted by :func:`compile_kernels`
+_EARLY: dict[int, list[subprocess.Popen]] = {}
+
+
+def _raw_kernel_dimension(name_or_path: str) -> int | None:
+    """The dimension of a preset or scenario file whose runs use a numba kernel, read from its
+    raw JSON (no validation, no registry import); None when unknown or another engine."""
+    import json
+    from importlib import resources
+
+    from .scenario import PRESETS, default_centerpoint
+
+    try:
+        s = str(name_or_path)
+        if s in PRESETS:
+            text = (resources.files("ppadrc") / "presets" / f"{s}.json").read_text()
+        else:
+            text = Path(s).read_text()
+        data = json.loads(text)
+        d = int(data["dimension"])
+        alg = data.get("centerpoint") or default_centerpoint(d)
+    except Exception:  # noqa: BLE001 - best effort: the real load reports any error
+        return None
+    from .dynamics import KERNEL_ALGORITHM
+
+    return d if KERNEL_ALGORITHM.get(d) == alg else None
+
+
+def start_early(name_or_path: str) -> None:
+    """Start the first compile jobs of the scenario's kernel now, before the scenario is loaded
+    and validated (which imports the whole centerpoint registry), when its raw JSON names a
+    kernel dimension and that kernel's cache is cold. Best effort and result-neutral like the
+    rest of this module: :func:`compile_kernels` adopts the children; :func:`stop_early` kills
+    any it did not (an invalid scenario, a resumed run with nothing left to do)."""
+    d = _raw_kernel_dimension(name_or_path)
+    if d is None or d not in PLAN or d in _EARLY or cache_is_warm(d):
+        return
+    _EARLY[d] = [c for c in map(start_child, PLAN[d][0]) if c is not None]
+
+
+def stop_early() -> None:
+    """Kill and reap the children of :func:`start_early` that no compile adopted."""
+    while _EARLY:
+        _, children = _EARLY.popitem()
+        _reap(children)
+
+
+def _reap(children: list[subprocess.Popen]) -> None:
+    for c in children:
+        if c.poll() is None:
+            c.kill()
+        c.wait()
+
+
 def compile_round_helpers(sc, seed: int) -> None:
     """Compile, in this process, the kernel's round helpers and the hypothesis checks of run 0,
     with the argument types the kernel passes them (arrays built as the kernel builds them)."""
@@ -196,9 +250,11 @@ def compile_kernels(sc, seed: int, *, parallel: bool = True) -> None:
     except Exception:  # noqa: BLE001 - the runs raise the same error with its context
         return
     children: list[subprocess.Popen] = []
-    if parallel and sc.dimension in PLAN and not cache_is_warm(sc.dimension):
+    if parallel and sc.dimension in PLAN:
         first, then = PLAN[sc.dimension]
-        children = [c for c in map(start_child, first) if c is not None]
+        children = _EARLY.pop(sc.dimension, None) or []
+        if not children and not cache_is_warm(sc.dimension):
+            children = [c for c in map(start_child, first) if c is not None]
     try:
         if children:
             try:
@@ -217,10 +273,7 @@ def compile_kernels(sc, seed: int, *, parallel: bool = True) -> None:
         except Exception:  # noqa: BLE001 - compilation only; the run reports errors
             return
     finally:
-        for c in children:
-            if c.poll() is None:
-                c.kill()
-                c.wait()
+        _reap(children)
 
 
 def main(argv: list[str] | None = None) -> int:

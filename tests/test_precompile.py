@@ -108,3 +108,41 @@ def test_nothing_starts_on_a_warm_cache_or_the_generic_path(monkeypatch):
     monkeypatch.setattr(precompile, "cache_is_warm", lambda d: False)
     precompile.compile_kernels(sc.replace(centerpoint="radon"), 0)
     assert started == []
+
+
+def test_early_start_reads_the_raw_scenario_and_is_adopted_or_reaped(monkeypatch, tmp_path):
+    """``start_early`` (``ppadrc simulate`` before it loads the scenario) starts the plan's
+    first jobs only for a kernel scenario on a cold cache; ``compile_kernels`` adopts them
+    instead of starting its own, and ``stop_early`` reaps any it did not adopt."""
+    assert precompile._raw_kernel_dimension("paper-2d") == 2
+    assert precompile._raw_kernel_dimension("paper-3d") == 3
+    generic = tmp_path / "generic.json"
+    generic.write_text(json.dumps({"dimension": 2, "centerpoint": "radon"}))
+    assert precompile._raw_kernel_dimension(str(generic)) is None
+    assert precompile._raw_kernel_dimension(str(tmp_path / "missing.json")) is None
+    bad = tmp_path / "bad.json"
+    bad.write_text("{not json")
+    assert precompile._raw_kernel_dimension(str(bad)) is None
+    started = []
+
+    def child(job):
+        started.append(job)
+        return subprocess.Popen([sys.executable, "-c", "pass"])
+
+    monkeypatch.setattr(precompile, "start_child", child)
+    monkeypatch.setattr(precompile, "cache_is_warm", lambda d: True)
+    precompile.start_early("paper-2d")
+    assert started == [] and precompile._EARLY == {}
+    monkeypatch.setattr(precompile, "cache_is_warm", lambda d: False)
+    precompile.start_early(str(generic))
+    assert started == []
+    precompile.start_early("paper-2d")
+    assert started == list(precompile.PLAN[2][0]) and set(precompile._EARLY) == {2}
+    kids = list(precompile._EARLY[2])
+    precompile.compile_kernels(load_scenario("paper-2d").replace(iterations=2), 0)
+    assert started == list(precompile.PLAN[2][0])  # adopted, none started again
+    assert precompile._EARLY == {} and all(k.returncode is not None for k in kids)
+    precompile.start_early("paper-3d")
+    kids = list(precompile._EARLY[3])
+    precompile.stop_early()
+    assert precompile._EARLY == {} and all(k.returncode is not None for k in kids)
