@@ -108,15 +108,16 @@ def _chunk_worker(args: tuple[dict, int, int, int]) -> tuple[int, np.ndarray, di
     return start, finals, dict(extra, n_approx=n_approx, max_violation=viol)
 
 
-def warm_up(sc: Scenario, seed: int) -> None:
+def warm_up(sc: Scenario, seed: int, prefetch: tuple[str, ...] = ()) -> bool:
     """Compile (or load from numba's cache) every kernel the scenario's runs call, in this
     process, by running one round of run 0. ``simulate`` calls it before starting worker
     processes, so the kernels are compiled once and the workers (forked, or loading the cache
     this wrote) do not compile them again; on a cold cache the centerpoint subtree compiles in a
     child process meanwhile (:mod:`ppadrc.precompile`). An error here (the same error run 0
     raises in its chunk) is left to the chunk, which reports it with the checkpoint
-    semantics."""
-    precompile.compile_kernels(sc, seed)
+    semantics. ``prefetch``: modules imported meanwhile on a cold cache (see
+    :func:`ppadrc.precompile.compile_kernels`); returns True iff they were."""
+    return precompile.compile_kernels(sc, seed, prefetch=prefetch)
 
 
 def simulate(
@@ -144,8 +145,9 @@ def simulate(
     here unchanged, after the chunks that completed have been stored in the checkpoint.
 
     prefetch: module names the caller needs afterwards, imported in a background thread while
-    the worker processes run (this process only waits then); import errors are ignored here
-    (the caller's own import reports them)."""
+    this process would otherwise leave a core idle: on a cold cache during the kernel's own
+    compile (:func:`warm_up`), else while the worker processes run (this process only waits
+    then); import errors are ignored here (the caller's own import reports them)."""
     seed = check_seed(seed)
     workers = default_workers() if workers is None else workers
     chunk = DEFAULT_CHUNK if chunk is None else chunk
@@ -187,21 +189,11 @@ def simulate(
         for a, b in todo:
             store(*_chunk_worker((data, seed, a, b)))
     else:
-        warm_up(sc, seed)
-        _run_pool(workers, [(data, seed, a, b) for a, b in todo], store, prefetch)
+        done = warm_up(sc, seed, prefetch)
+        _run_pool(workers, [(data, seed, a, b) for a, b in todo], store, () if done else prefetch)
     parts = [low[k] for k in sorted(low)]
     arrays["low_depth"] = np.concatenate(parts) if parts else np.zeros((0, 6), np.int64)
     return arrays
-
-
-def _prefetch(modules: tuple[str, ...]) -> None:
-    import importlib
-
-    for name in modules:
-        try:
-            importlib.import_module(name)
-        except Exception:  # noqa: BLE001 - the caller's own import reports it
-            pass
 
 
 def _run_pool(workers: int, jobs: list, store, prefetch: tuple[str, ...] = ()) -> None:
@@ -216,7 +208,9 @@ def _run_pool(workers: int, jobs: list, store, prefetch: tuple[str, ...] = ()) -
     with ProcessPoolExecutor(max_workers=workers) as ex:
         futs = {ex.submit(_chunk_worker, job): job[2] for job in jobs}
         if prefetch:
-            threading.Thread(target=_prefetch, args=(prefetch,), daemon=True).start()
+            fetch = threading.Thread(target=precompile.import_modules, args=(prefetch,))
+            fetch.daemon = True
+            fetch.start()
         pending = set(futs)
         failed: list[tuple[int, BaseException]] = []
         try:

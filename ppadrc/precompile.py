@@ -237,18 +237,37 @@ def compile_round_helpers(sc, seed: int) -> None:
         unscale_point(pt, e, out)
 
 
-def compile_kernels(sc, seed: int, *, parallel: bool = True) -> None:
+def import_modules(modules: tuple[str, ...]) -> None:
+    """Import ``modules`` (errors ignored: the caller's own import reports them)."""
+    import importlib
+
+    for name in modules:
+        try:
+            importlib.import_module(name)
+        except Exception:  # noqa: BLE001 - the caller's own import reports it
+            pass
+
+
+def compile_kernels(sc, seed: int, *, parallel: bool = True, prefetch: tuple = ()) -> bool:
     """Compile (or load) the numba kernel of ``sc`` and its callees before the runs: the
     centerpoint subtree in a child process while this process compiles the round helpers
     (``parallel``, cold cache only), then the kernel itself by running one round of run 0.
-    Errors are left to the runs, which report them (nothing is raised here)."""
+    Errors are left to the runs, which report them (nothing is raised here).
+
+    ``prefetch``: on a cold cache, these modules are imported in a thread while the last,
+    serial compile steps leave a core idle (numba's LLVM work releases the GIL), and the thread
+    is joined before returning (so no process is forked mid-import). Returns True iff that
+    happened."""
+    import threading
+
     from . import dynamics
 
     try:
         if dynamics.engine(sc) == "generic":
-            return
+            return False
     except Exception:  # noqa: BLE001 - the runs raise the same error with its context
-        return
+        return False
+    fetch: threading.Thread | None = None
     children: list[subprocess.Popen] = []
     if parallel and sc.dimension in PLAN:
         first, then = PLAN[sc.dimension]
@@ -263,6 +282,9 @@ def compile_kernels(sc, seed: int, *, parallel: bool = True) -> None:
                 pass
             for c in children:
                 c.wait()
+            if prefetch:
+                fetch = threading.Thread(target=import_modules, args=(prefetch,))
+                fetch.start()
             for job in then:
                 try:
                     _JOB_FUNCS[job]()
@@ -271,9 +293,12 @@ def compile_kernels(sc, seed: int, *, parallel: bool = True) -> None:
         try:
             dynamics.run_batch(sc.replace(iterations=1), seed, [0])
         except Exception:  # noqa: BLE001 - compilation only; the run reports errors
-            return
+            pass
     finally:
         _reap(children)
+        if fetch is not None:
+            fetch.join()
+    return fetch is not None
 
 
 def main(argv: list[str] | None = None) -> int:

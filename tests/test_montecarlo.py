@@ -223,7 +223,9 @@ def test_warm_up_compiles_in_the_parent_and_changes_nothing(monkeypatch):
     sc = load_scenario("paper-2d").replace(iterations=12)
     calls = []
     real = montecarlo.warm_up
-    monkeypatch.setattr(montecarlo, "warm_up", lambda s, seed: calls.append(seed) or real(s, seed))
+    monkeypatch.setattr(
+        montecarlo, "warm_up", lambda s, seed, *a: calls.append(seed) or real(s, seed, *a)
+    )
     par = montecarlo.simulate(sc, runs=4, seed=2, chunk=2, workers=2)
     assert calls == [2]
     one = montecarlo.simulate(sc, runs=4, seed=2, chunk=2, workers=1)

@@ -146,3 +146,25 @@ def test_early_start_reads_the_raw_scenario_and_is_adopted_or_reaped(monkeypatch
     kids = list(precompile._EARLY[3])
     precompile.stop_early()
     assert precompile._EARLY == {} and all(k.returncode is not None for k in kids)
+
+
+def test_prefetch_runs_during_a_cold_compile_and_is_joined(monkeypatch):
+    """On a cold cache ``compile_kernels`` imports the ``prefetch`` modules in a thread during
+    its serial steps and joins it before returning (True); on a warm cache it does nothing of
+    the kind (False: ``simulate`` then imports them while the workers run)."""
+    import threading
+
+    sc = load_scenario("paper-2d").replace(iterations=2)
+    seen = []
+    monkeypatch.setattr(
+        precompile, "import_modules", lambda mods: seen.append((mods, threading.current_thread()))
+    )
+    monkeypatch.setattr(precompile, "cache_is_warm", lambda d: True)
+    assert precompile.compile_kernels(sc, 0, prefetch=("json",)) is False and seen == []
+    monkeypatch.setattr(precompile, "cache_is_warm", lambda d: False)
+    monkeypatch.setattr(
+        precompile, "start_child", lambda job: subprocess.Popen([sys.executable, "-c", "pass"])
+    )
+    assert precompile.compile_kernels(sc, 0, prefetch=("json",)) is True
+    assert [m for m, _ in seen] == [("json",)]
+    assert seen[0][1] is not threading.main_thread() and not seen[0][1].is_alive()
