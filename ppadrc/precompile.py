@@ -9,6 +9,10 @@ cache, while the parent compiles the round helpers (transmission, faulty message
 records) and the hypothesis checks' kernels with the argument types the kernel passes them;
 the parent then compiles the kernel itself, which loads both from the cache / memory instead of
 compiling them again (``tests/test_precompile.py`` checks that nothing is compiled twice).
+With random graphs the hypothesis checks' kernels (called by every run, not by the kernel)
+compile in a further child (``hypotheses FILE``) during those last serial steps, which would
+otherwise leave a core idle, and load here before the workers fork. ``ppadrc simulate`` starts
+the first children before it even loads the scenario (:func:`start_early`).
 
 Contract: :func:`compile_kernels` changes no result (it only fills numba's cache, from the same
 sources); it is an optimization, so any failure of a child (or a cache numba cannot write) is
@@ -94,12 +98,24 @@ def _job_centerpoint3d() -> None:
     centerpoint_3d(buf, buf.shape[0], np.empty(3))
 
 
+def _job_hypotheses(scenario: str) -> None:
+    """The hypothesis checks' kernels (reachability, fault condition) with the types
+    ``check_hypotheses`` passes them for the scenario in file ``scenario`` (its run 0)."""
+    from . import dynamics as D
+    from .scenario import load_scenario
+
+    sc = load_scenario(scenario)
+    D.check_hypotheses(sc, D.build_run_inputs(sc, 0, 0, shared_adj=None).adj)
+
+
 _JOB_FUNCS = {
     "depth2d": _job_depth2d,
     "region2d": _job_region2d,
     "centerpoint2d": _job_centerpoint2d,
     "centerpoint3d": _job_centerpoint3d,
 }
+#: jobs that take the scenario (a JSON file) as their argument
+_SCENARIO_JOBS = {"hypotheses": _job_hypotheses}
 #: per dimension: (jobs run in child processes at once, jobs run here after them)
 PLAN = {2: (("depth2d", "region2d"), ("centerpoint2d",)), 3: (("centerpoint3d",), ())}
 
@@ -120,15 +136,15 @@ def cache_is_warm(d: int) -> bool:
     return Path(index).exists()
 
 
-def start_child(job: str) -> subprocess.Popen | None:
-    """Start ``python -m ppadrc.precompile JOB`` (same interpreter, environment and sys.path);
-    None if it cannot be started."""
+def start_child(job: str, *args: str) -> subprocess.Popen | None:
+    """Start ``python -m ppadrc.precompile JOB [ARGS]`` (same interpreter, environment and
+    sys.path); None if it cannot be started."""
     env = dict(os.environ)
     paths = [p for p in sys.path if p]
     env["PYTHONPATH"] = os.pathsep.join(paths)
     try:
         return subprocess.Popen(
-            [sys.executable, "-m", "ppadrc.precompile", job],
+            [sys.executable, "-m", "ppadrc.precompile", job, *args],
             env=env,
             stdin=subprocess.DEVNULL,
             stdout=subprocess.DEVNULL,
@@ -192,16 +208,15 @@ def _reap(children: list[subprocess.Popen]) -> None:
         c.wait()
 
 
-def compile_round_helpers(sc, seed: int) -> None:
-    """Compile, in this process, the kernel's round helpers and the hypothesis checks of run 0,
-    with the argument types the kernel passes them (arrays built as the kernel builds them)."""
+def compile_round_helpers(sc, seed: int, *, hypotheses: bool = True) -> None:
+    """Compile, in this process, the kernel's round helpers and (``hypotheses``) the hypothesis
+    checks of run 0, with the argument types the kernel passes them (arrays built as the
+    kernel builds them)."""
     from . import dynamics as D
 
     inputs = D.build_run_inputs(sc, seed, 0, shared_adj=None)
-    if not D.graph_is_random(sc):
-        D.check_hypotheses(sc, D.build_graphs(sc))
-    else:
-        D.check_hypotheses(sc, inputs.adj)
+    if hypotheses:
+        D.check_hypotheses(sc, inputs.adj if D.graph_is_random(sc) else D.build_graphs(sc))
     fcode, fparams, ffac = D._kernel_args(sc)
     x0 = np.ascontiguousarray(sc.initial_states)
     adj, z, gamma = inputs.adj, inputs.z, inputs.gamma
@@ -274,14 +289,22 @@ def compile_kernels(sc, seed: int, *, parallel: bool = True, prefetch: tuple = (
         children = _EARLY.pop(sc.dimension, None) or []
         if not children and not cache_is_warm(sc.dimension):
             children = [c for c in map(start_child, first) if c is not None]
+    # random graphs: the hypothesis checks run per run (in the workers), and their kernels
+    # compile in a child during the serial steps below, which leave a core idle
+    tail = bool(children) and dynamics.graph_is_random(sc)
+    scenario_file: Path | None = None
     try:
         if children:
             try:
-                compile_round_helpers(sc, seed)
+                compile_round_helpers(sc, seed, hypotheses=not tail)
             except Exception:  # noqa: BLE001 - compilation only; the run reports errors
                 pass
             for c in children:
                 c.wait()
+            if tail:
+                scenario_file = _write_scenario(sc)
+                hyp = start_child("hypotheses", str(scenario_file)) if scenario_file else None
+                children.extend([hyp] if hyp is not None else [])
             if prefetch:
                 fetch = threading.Thread(target=import_modules, args=(prefetch,))
                 fetch.start()
@@ -291,24 +314,56 @@ def compile_kernels(sc, seed: int, *, parallel: bool = True, prefetch: tuple = (
                 except Exception:  # noqa: BLE001 - compilation only
                     pass
         try:
-            dynamics.run_batch(sc.replace(iterations=1), seed, [0])
+            # the kernel; the hypotheses are checked by the runs themselves
+            dynamics.run_batch(sc.replace(iterations=1), seed, [0], check=not tail)
         except Exception:  # noqa: BLE001 - compilation only; the run reports errors
             pass
+        if tail:
+            for c in children:
+                c.wait()
+            try:  # load them here (or compile, had the child failed) before workers fork
+                compile_round_helpers(sc, seed)
+            except Exception:  # noqa: BLE001 - compilation only; the run reports errors
+                pass
     finally:
         _reap(children)
         if fetch is not None:
             fetch.join()
+        if scenario_file is not None:
+            scenario_file.unlink(missing_ok=True)
     return fetch is not None
+
+
+def _write_scenario(sc) -> Path | None:
+    """``sc`` as a temporary JSON file for a child job (None if it cannot be written)."""
+    import tempfile
+
+    from .io import dumps
+
+    try:
+        fd, name = tempfile.mkstemp(prefix="ppadrc-precompile-", suffix=".json")
+        with os.fdopen(fd, "w") as f:
+            f.write(dumps(sc.to_json()))
+    except OSError:
+        return None
+    return Path(name)
 
 
 def main(argv: list[str] | None = None) -> int:
     """``python -m ppadrc.precompile JOB``: compile one job's subtree into numba's cache."""
     args = sys.argv[1:] if argv is None else argv
-    if len(args) != 1 or args[0] not in _JOB_FUNCS:
-        print(f"usage: python -m ppadrc.precompile {{{','.join(_JOB_FUNCS)}}}", file=sys.stderr)
-        return 2
-    _JOB_FUNCS[args[0]]()
-    return 0
+    if len(args) == 1 and args[0] in _JOB_FUNCS:
+        _JOB_FUNCS[args[0]]()
+        return 0
+    if len(args) == 2 and args[0] in _SCENARIO_JOBS:
+        _SCENARIO_JOBS[args[0]](args[1])
+        return 0
+    jobs = ",".join(_JOB_FUNCS)
+    print(
+        f"usage: python -m ppadrc.precompile {{{jobs}}} | {{{','.join(_SCENARIO_JOBS)}}} FILE",
+        file=sys.stderr,
+    )
+    return 2
 
 
 if __name__ == "__main__":

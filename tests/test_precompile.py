@@ -34,13 +34,19 @@ _PLAN_SCRIPT = textwrap.dedent(
     first, then = precompile.PLAN[2]
     warm_before = precompile.cache_is_warm(2)
     kids = [precompile.start_child(j) for j in first]
-    precompile.compile_round_helpers(sc, 0)
+    precompile.compile_round_helpers(sc, 0, hypotheses=False)
     codes = [k.wait() for k in kids]
+    f = precompile._write_scenario(sc)
+    hyp = precompile.start_child("hypotheses", str(f))
     phase[0] = "then"
     for j in then:
         precompile._JOB_FUNCS[j]()
     phase[0] = "kernel"
-    dynamics.run_batch(sc.replace(iterations=1), 0, [0])
+    dynamics.run_batch(sc.replace(iterations=1), 0, [0], check=False)
+    codes.append(hyp.wait())
+    phase[0] = "after"
+    precompile.compile_round_helpers(sc, 0)
+    dynamics.run_batch(sc.replace(iterations=3), 0, [0, 1])
     out = {k: sorted(x for x in v if x.startswith("ppadrc.")) for k, v in comp.items()}
     out["codes"] = codes
     out["warm_before"] = warm_before
@@ -53,15 +59,17 @@ _PLAN_SCRIPT = textwrap.dedent(
 def test_plan_jobs_match_the_kernel_so_nothing_compiles_twice(tmp_path):
     """Cold cache (a fresh NUMBA_CACHE_DIR shared with the children): after the child jobs and
     the parent's round helpers, the second stage compiles only ``centerpoint2d_full`` (and its
-    small ``_try_polygon``), and the kernel's compile only the kernel itself: had a job used
-    other argument types than the kernel, its function would be compiled again here."""
+    small ``_try_polygon``), and the kernel's compile only the kernel itself; after the
+    ``hypotheses`` child, the hypothesis checks and whole runs compile nothing: had a job used
+    other argument types than the kernel or the runs, its function would be compiled again."""
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"))
     proc = subprocess.run(
         [sys.executable, "-c", _PLAN_SCRIPT], env=env, capture_output=True, text=True, timeout=900
     )
     assert proc.returncode == 0, proc.stderr[-3000:]
     out = json.loads(proc.stdout.strip().splitlines()[-1])
-    assert out["codes"] == [0, 0]
+    assert out["codes"] == [0, 0, 0]
+    assert "after" not in out  # nothing compiled after the children and the kernel
     assert out["warm_before"] is False and out["warm_after"] is True
     assert set(out["then"]) <= {
         "ppadrc.geometry.exact2d.centerpoint2d_full",
@@ -86,14 +94,14 @@ def test_a_failing_child_is_ignored_and_changes_nothing(monkeypatch):
     ref = montecarlo.simulate(sc, runs=4, seed=3, workers=1)
     started = []
 
-    def failing_child(job):
+    def failing_child(job, *args):
         started.append(job)
         return subprocess.Popen([sys.executable, "-c", "raise SystemExit(3)"])
 
     monkeypatch.setattr(precompile, "start_child", failing_child)
     monkeypatch.setattr(precompile, "cache_is_warm", lambda d: False)
     precompile.compile_kernels(sc, 3)
-    assert started == list(precompile.PLAN[2][0])
+    assert started == [*precompile.PLAN[2][0], "hypotheses"]
     got = montecarlo.simulate(sc, runs=4, seed=3, workers=2, chunk=2)
     for key in ("finals", "n_approx", "max_violation"):
         np.testing.assert_array_equal(got[key], ref[key])
@@ -101,7 +109,7 @@ def test_a_failing_child_is_ignored_and_changes_nothing(monkeypatch):
 
 def test_nothing_starts_on_a_warm_cache_or_the_generic_path(monkeypatch):
     started = []
-    monkeypatch.setattr(precompile, "start_child", lambda job: started.append(job))
+    monkeypatch.setattr(precompile, "start_child", lambda job, *a: started.append(job))
     sc = load_scenario("paper-2d").replace(iterations=2)
     monkeypatch.setattr(precompile, "cache_is_warm", lambda d: True)
     precompile.compile_kernels(sc, 0)
@@ -125,7 +133,7 @@ def test_early_start_reads_the_raw_scenario_and_is_adopted_or_reaped(monkeypatch
     assert precompile._raw_kernel_dimension(str(bad)) is None
     started = []
 
-    def child(job):
+    def child(job, *args):
         started.append(job)
         return subprocess.Popen([sys.executable, "-c", "pass"])
 
@@ -140,7 +148,8 @@ def test_early_start_reads_the_raw_scenario_and_is_adopted_or_reaped(monkeypatch
     assert started == list(precompile.PLAN[2][0]) and set(precompile._EARLY) == {2}
     kids = list(precompile._EARLY[2])
     precompile.compile_kernels(load_scenario("paper-2d").replace(iterations=2), 0)
-    assert started == list(precompile.PLAN[2][0])  # adopted, none started again
+    # adopted, none of the first jobs started again (then the tail's hypotheses job)
+    assert started == [*precompile.PLAN[2][0], "hypotheses"]
     assert precompile._EARLY == {} and all(k.returncode is not None for k in kids)
     precompile.start_early("paper-3d")
     kids = list(precompile._EARLY[3])
@@ -163,7 +172,9 @@ def test_prefetch_runs_during_a_cold_compile_and_is_joined(monkeypatch):
     assert precompile.compile_kernels(sc, 0, prefetch=("json",)) is False and seen == []
     monkeypatch.setattr(precompile, "cache_is_warm", lambda d: False)
     monkeypatch.setattr(
-        precompile, "start_child", lambda job: subprocess.Popen([sys.executable, "-c", "pass"])
+        precompile,
+        "start_child",
+        lambda job, *a: subprocess.Popen([sys.executable, "-c", "pass"]),
     )
     assert precompile.compile_kernels(sc, 0, prefetch=("json",)) is True
     assert [m for m, _ in seen] == [("json",)]
