@@ -47,25 +47,24 @@ def _set2d():
 
 
 def _job_depth2d() -> None:
-    """The exact predicates' users: ``_depth2d_one`` (and ``depth2d_one``, the subnormal-output
-    branch of ``centerpoint_2d_certified``) and the double-double membership test
-    ``_in_region_dd``, which share the exact determinant-sign machinery (compiled once here),
-    with the argument types ``centerpoint2d_full`` passes."""
+    """The exact 2-D depth: ``_depth2d_one`` with the exact orientation predicates it compiles
+    first (and writes to the cache early), and ``depth2d_one``, the subnormal-output branch of
+    ``centerpoint_2d_certified``, with the argument types ``centerpoint2d_full`` passes."""
     from .geometry.depth import _depth2d_one, depth2d_one
-    from .geometry.exact2d import _in_region_dd
 
     px, py, m, k, _, idx, ang, half, nl, nr, _ = _set2d()
     x, y = px[:m].copy(), py[:m].copy()
     _depth2d_one(x, y, 0.0, 0.0, idx, ang, half)
     depth2d_one(np.column_stack([px, py])[:m].copy(), 0.0, 0.0)
-    _in_region_dd(x, y, m, k, nl, nr, np.zeros(2), np.zeros(2))
 
 
 def _job_region2d() -> None:
-    """The depth-region machinery ``centerpoint2d_full`` calls besides the exact predicates:
-    frame, box, clipping and the rational / box last resorts."""
+    """The depth-region machinery ``centerpoint2d_full`` calls besides the exact depth: frame,
+    box, clipping and the rational / box last resorts, then the double-double membership test
+    ``_in_region_dd`` last -- by then ``depth2d`` has usually cached the exact determinant-sign
+    predicates the two share (if not, they compile here too: same code, only slower)."""
     from .geometry._certify import _rational_or_box
-    from .geometry.exact2d import _box, _clip_pass, _frame2
+    from .geometry.exact2d import _box, _clip_pass, _frame2, _in_region_dd
 
     px, py, m, k, ws, _, _, _, nl, nr, _ = _set2d()
     x, y = px[:m].copy(), py[:m].copy()
@@ -76,6 +75,7 @@ def _job_region2d() -> None:
                ws[2].copy(), ws[3].copy(), ws[4].copy(), nv, 0.0)  # fmt: skip
     z = np.zeros(2)
     _rational_or_box(np.column_stack([x, y]), m, k, z, z)
+    _in_region_dd(x, y, m, k, nl, nr, np.zeros(2), np.zeros(2))
 
 
 def _job_centerpoint2d() -> None:
