@@ -54,14 +54,20 @@ def exact_depths(points_list: list[np.ndarray], centres: list[np.ndarray]) -> li
 
 
 def bracket_depths(
-    points_list: list[np.ndarray], centres: list[np.ndarray], seed: int, exact_budget: int
+    points_list: list[np.ndarray],
+    centres: list[np.ndarray],
+    seed: int,
+    exact_budget: int,
+    target: int | None = None,
 ) -> tuple[list[int], list[int], list[Any]]:
     """Certified (lower, upper, brackets) of centres[k] in points_list[k] (deterministic in
-    ``seed``; ``exact_budget``: subsets the exact enumeration may visit per point)."""
+    ``seed``; ``exact_budget``: subsets the exact enumeration may visit per point; ``target``:
+    the cell's guarantee g, so that the group-depth lower bound tries larger groups while it is
+    below g, ``depth_brackets``)."""
     from ..geometry.depth_bounds import depth_brackets
 
     out = [
-        depth_brackets(p, c, seed=seed, exact_budget=exact_budget)[0]
+        depth_brackets(p, c, seed=seed, exact_budget=exact_budget, target=target)[0]
         for p, c in zip(points_list, centres)
     ]
     return [b.lower for b in out], [b.upper for b in out], out

@@ -7,7 +7,8 @@ For each cell (n ascending within (algorithm, d, distribution)):
 1. skipped, with the reason, if the registry refuses n (n > ``max_n``, or the algorithm raises
    ``ParameterError`` on the warm-up set, e.g. a cost limit inside it), if n is above the
    default grid's cap (``BenchSpec.cap``), or if a smaller n of the same (algorithm, d,
-   distribution) already took > ``max_call_seconds``;
+   distribution) already took > ``max_call_seconds`` (not across the method switch of
+   ``exact`` / ``exact2d``, ``_method_switch``);
 2. one warm-up call on its own set (numba compilation, caches), timed and reported separately;
 3. ``repeats`` timed calls (``time.perf_counter``), each on its own set with its own seed,
    stopped early (and said so) once they used repeats * max_call_seconds or one ran past
@@ -38,7 +39,13 @@ import numpy as np
 
 from ..errors import DegenerateInputError, ParameterError
 from .cases import WARMUP, algorithm_seed, make_batch, make_points
-from .depth_eval import bracket_depths, depth_method, depth_summary, exact_depths
+from .depth_eval import (
+    bracket_depths,
+    depth_method,
+    depth_skip_reason,
+    depth_summary,
+    exact_depths,
+)
 from .guarantee import check_bracket, report_filename, report_for
 from .spec import BenchSpec, validate
 from .timing import CallTimeout, summarize_times, timed, timed_limited
@@ -71,6 +78,25 @@ def _caller(alg: Any) -> Callable[[np.ndarray, int], np.ndarray]:
     return call
 
 
+def _method_switch(alg: Any, d: int) -> int | None:
+    """The n above which a registry entry changes method (``exact``: ``exact.MAX_N[d]``,
+    ``exact2d``: ``exact2d.KERNEL_MAX_N``), or None: a slow call at or below it says nothing
+    about the cost above it, so ``max_call_seconds`` does not carry over the switch."""
+    from ..geometry.registry import algorithms
+
+    if algorithms().get(alg.name) is not alg:
+        return None
+    if alg.name == "exact" and d >= 2:
+        from ..geometry.exact import MAX_N
+
+        return MAX_N.get(d)
+    if alg.name == "exact2d":
+        from ..geometry.exact2d import KERNEL_MAX_N
+
+        return KERNEL_MAX_N
+    return None
+
+
 def _not_applicable(alg: Any, d: int) -> str | None:
     if alg.dims is not None and d not in alg.dims:
         return f"registry: {alg.name!r} supports d in {list(alg.dims)}"
@@ -89,6 +115,9 @@ def _batch(alg: Any, spec: BenchSpec, dist: str, n: int, d: int, per_call: float
 
     if alg.compute_batch is None:
         return {"status": "skipped", "reason": "no compute_batch"}, []
+    why = depth_skip_reason(spec, n, d)
+    if why is not None:  # ``centerpoint_batch`` returns exact depths: out of reach here
+        return {"status": "skipped", "reason": f"batched depths are exact: {why}"}, []
     size = min(spec.batch_size, spec.batch_max_points // n)
     if per_call:  # keep the batch within about batch_seconds of per-call time
         size = min(size, int(spec.batch_seconds / per_call))
@@ -206,7 +235,7 @@ def run_cell(
         else:
             budget = spec.bounds_exact_budget
             (lower, upper, brs), t_depth = timed(
-                lambda: bracket_depths(sets, centres, spec.seed, budget)
+                lambda: bracket_depths(sets, centres, spec.seed, budget, g)
             )
             k = int(np.argmin(upper))
             b = brs[k]
@@ -268,7 +297,7 @@ def run_bench(
     total = len(grid) + len(spec.crosscheck) + len(spec.baseline)
     bar = tqdm(total=total, disable=not progress, desc="bench", unit="cell")
     cells, checks = [], []
-    too_slow: dict[tuple[str, int, str], str] = {}
+    too_slow: dict[tuple[str, int, str], tuple[int, str]] = {}
     seen: set[tuple[str, int]] = set()
     t0 = time.perf_counter()
     for name, d, dist, n in grid:
@@ -289,9 +318,13 @@ def run_bench(
             bar.update()
             continue
         cap = spec.cap(name, d)
+        slow_n, slow = too_slow.get((name, d, dist), (0, None))
+        switch = _method_switch(alg, d)
+        if slow is not None and switch is not None and slow_n <= switch < n:
+            slow = None  # the slow call used the other method
         reason = (
             _refusal(alg, n, d)
-            or too_slow.get((name, d, dist))
+            or slow
             or (f"n > n_cap[{d}]={cap} (default grid, run time)" if cap and n > cap else None)
         )
         if reason is not None:
@@ -317,8 +350,9 @@ def run_bench(
         slowest = cell.get("slowest_call_s", 0.0)
         if slowest > spec.max_call_seconds:
             too_slow[(name, d, dist)] = (
+                n,
                 f"a call at n={n} already took {slowest:.3g} s > max_call_seconds="
-                f"{spec.max_call_seconds}" + (" (timeout)" if cell.get("timeouts") else "")
+                f"{spec.max_call_seconds}" + (" (timeout)" if cell.get("timeouts") else ""),
             )
         bar.update()
     # guarantee checks: Bonferroni over the randomized cells whose depths were evaluated

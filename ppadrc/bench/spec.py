@@ -15,7 +15,9 @@ Limits that keep a run bounded are data too, and each is reported when it skips 
   enumeration visits at most ``bounds_exact_budget`` subsets per point), with this reason.
 * ``max_call_seconds``: once one call of an algorithm took longer than this at some n, the
   larger n of the same (algorithm, d, distribution) are skipped (recorded, with the time that
-  caused it); the timed repeats of a cell stop once they used repeats * max_call_seconds.
+  caused it), except across a registry entry's method switch (``exact``: ``exact.MAX_N[d]``,
+  ``exact2d``: ``KERNEL_MAX_N``: the method above it has another cost); the timed repeats of a
+  cell stop once they used repeats * max_call_seconds.
 * ``call_timeout``: a call still running after this many seconds is interrupted (SIGALRM, main
   thread only) and recorded as a timeout (the warm-up call of the first cell of an (algorithm,
   d), which may compile numba kernels, gets ``warmup_timeout``); larger n of the same
@@ -60,8 +62,10 @@ DEFAULT_DEPTH_MAX_N = {1: 100_000, 2: 10_000, 3: 1_000, 4: 200}
 #: default grid's largest n per d (keeps ``ppadrc bench`` with defaults within its time budget)
 DEFAULT_N_CAP = {2: 10_000, 3: 1_000, 4: 100, 6: 1_000}
 
-#: per-algorithm overrides of n_cap for the cheap algorithms (about 0.1-1 s per call at 10^4)
+#: per-algorithm overrides of n_cap for the cheap algorithms (about 0.1-1 s per call at 10^4;
+#: ``exact`` in 3-D / 4-D: 0.2-8 s, its large-n candidates certified by group depths)
 DEFAULT_N_CAP_ALGORITHMS = {
+    "exact": {3: 10_000, 4: 10_000},
     "median": {1: 10_000},
     "radon": {3: 10_000, 4: 10_000, 6: 10_000},
     "tverberg": {4: 1_000},

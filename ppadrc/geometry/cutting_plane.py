@@ -70,6 +70,10 @@ _ROWS_4D = (24, 200)  # (outer, inner) projected rows of the 4-D oracle
 _WORK = 4_000_000  # floats per work block (cuts, oracle projections)
 _CUTS_PER_CALL = 24  # most violated cuts added per oracle call
 _THIN = 2.0**-44  # Chebyshev radius (relative to the frame) below which the region is thin
+#: n above which a single candidate is first certified by group depths (d = 3, 4): the exact
+#: depth costs O(n^{d-1} log n) per query there (4-D n = 1000: about 35 s), the group bound
+#: O(n / m) exact depths of m = ``depth_bounds.GROUP_SIZE[d]`` points
+GROUP_CERT_MIN_N = {3: 2000, 4: 200}
 
 
 def guarantee(n: int, d: int) -> int:
@@ -303,11 +307,14 @@ def _oracle_dirs_3(V: np.ndarray, rng: np.random.Generator, s: int) -> np.ndarra
 class _Solver:
     """Cutting-plane search for a point of depth >= k of P (n, d) (full-dimensional)."""
 
-    def __init__(self, P: np.ndarray, k: int, verify):
+    def __init__(self, P: np.ndarray, k: int, verify, bound=None):
         self.P = P
         self.n, self.d = P.shape
         self.k = k
         self.verify = verify  # callable(points (m, d) in P coordinates) -> exact depths (m,)
+        # optional callable(point (d,) in P coordinates) -> (certified lower bound, evidence)
+        self.bound = bound
+        self.bound_evidence = None
         c = np.median(P, axis=0)
         dist = np.abs(P - c).max(axis=1)
         span = np.sort(dist)[min(self.n - 1, self.n - k)]
@@ -329,17 +336,30 @@ class _Solver:
         frame_err = 4.0 * _EPS * np.abs(D).max(axis=1) * math.sqrt(self.d) / float(S.min())
         self.cuts = _Cuts(self.Y, k, frame_err)
         self.rng = np.random.default_rng(0)
-        self.n_lp = self.n_oracle = self.n_exact = 0
+        self.n_lp = self.n_oracle = self.n_exact = self.n_bound = 0
         self.best: tuple[int, np.ndarray | None, str] = (-1, None, "")
 
     def to_x(self, z: np.ndarray) -> np.ndarray:
         return self.c + (z * self.S) @ self.Vt
 
-    def try_points(self, X: np.ndarray, source: str) -> int:
+    def try_points(self, X: np.ndarray, source: str, exact: bool = True) -> int:
+        """Best depth so far after trying the candidates X; ``exact=False``: only the bound."""
         X = np.asarray(X, dtype=np.float64).reshape(-1, self.d)
         X = X[np.all(np.isfinite(X), axis=1)]
         if X.shape[0] == 0:
             return self.best[0]
+        if self.bound is not None and X.shape[0] == 1:
+            # one candidate: a certified lower bound >= k decides it as the exact depth would
+            # (the solver only asks "depth >= k?"); otherwise the exact depth below decides
+            lb, ev = self.bound(X[0])
+            self.n_bound += 1
+            if lb >= self.k:
+                self.best = (int(lb), X[0].copy(), source)
+                self.bound_evidence = ev
+                return self.best[0]
+        if not exact:
+            return self.best[0]
+        self.bound_evidence = None
         self.n_exact += X.shape[0]
         dep = self.verify(X)
         i = int(np.argmax(dep))
@@ -374,10 +394,15 @@ class _Solver:
                         margin = t * float(np.linalg.svd(W, compute_uv=False)[-1])
             # d <= 3: the first centre is verified exactly before any oracle call (it usually
             # passes); later centres, and every centre in d = 4, are screened by the oracle
+            # with a group-depth bound (large n) the first centre is tried before the oracle in
+            # d = 4 too, by the bound only (its exact depth costs O(n^3 log n))
             verified = False
-            if self.d <= 3 and self.n_exact == 0:
+            if self.d <= 3 and self.n_exact == 0 and self.n_bound == 0:
                 verified = True
                 if self.try_points(self.to_x(z)[None], "lp-centre") >= self.k:
+                    break
+            elif self.bound is not None and self.n_bound == 0:
+                if self.try_points(self.to_x(z)[None], "lp-centre", exact=False) >= self.k:
                     break
             self.n_oracle += 1
             U = _oracle_dirs(self.Y - z, self.rng, intense)
@@ -458,7 +483,13 @@ def cutting_plane_centerpoint(points) -> tuple[np.ndarray, dict]:
     basis, r = _affine_basis(P)
     cert["affine_dim"] = r
     if r == d:
-        sol = _Solver(P, g, lambda X: exact_depths(np.ldexp(X, e)))
+        bound = None
+        if n > GROUP_CERT_MIN_N.get(d, n):
+
+            def bound(x: np.ndarray):
+                return _group_bound(pts, np.ldexp(x, e))
+
+        sol = _Solver(P, g, lambda X: exact_depths(np.ldexp(X, e)), bound)
         sol.solve()
         dep, x, src = sol.best
         point = None if x is None else np.ldexp(x, e)
@@ -505,6 +536,7 @@ def cutting_plane_centerpoint(points) -> tuple[np.ndarray, dict]:
             n_oracle=sol.n_oracle,
             n_reframe=sol.n_reframe,
             n_exact_depths=sol.n_exact,
+            n_group_bounds=sol.n_bound,
             frame_margin=float(sol.margin),
         )
     else:
@@ -518,6 +550,45 @@ def cutting_plane_centerpoint(points) -> tuple[np.ndarray, dict]:
         )
         err.guarantee, err.best_depth = g, dep
         raise err
+    ev = None if sol is None else sol.bound_evidence
+    if ev is not None:
+        # ``dep`` is a certified lower bound (sum of exact group depths) of this point's depth
+        cert.update(depth_lower_bound=int(dep), depth_method="group_depths", candidate=src)
+        cert.update(ev)
+        return point, cert
     # ``dep`` is the exact depth (halfspace_depth) of exactly this float64 point
-    cert.update(depth=int(dep), candidate=src)
+    cert.update(depth=int(dep), depth_method="exact", candidate=src)
     return point, cert
+
+
+def _group_bound(pts: np.ndarray, q: np.ndarray) -> tuple[int, dict]:
+    """Certified lower bound of depth(q; pts): for a partition of the n points into groups
+    G_j, every closed halfspace containing q holds at least depth(q; G_j) points of each G_j,
+    so depth(q) >= sum_j depth(q; G_j), each term an exact ``halfspace_depth``
+    (``depth_bounds._group_lower``: a seeded random partition into groups of about
+    GROUP_SIZE[d] points, then the larger GROUP_ESCALATE[d] in turn while the sum is below
+    ceil(n/(d+1))). Returns (bound, evidence) ((-1, {}) for unscalable input)."""
+    from .depth_bounds import GROUP_ESCALATE, GROUP_SIZE, _group_lower
+
+    n, d = pts.shape
+    g = guarantee(n, d)
+    best = (-1, {})
+    for size in (GROUP_SIZE[d], *GROUP_ESCALATE[d]):
+        if size >= n:
+            break
+        got = _group_lower(pts, q, np.random.default_rng(0), size)
+        if got is None:
+            return best
+        groups, depths = got
+        lb = int(sum(depths))
+        if lb > best[0]:
+            best = (
+                lb,
+                {
+                    "groups": [list(gr) for gr in groups],
+                    "group_depths": [int(t) for t in depths],
+                },
+            )
+        if lb >= g:
+            break
+    return best

@@ -67,6 +67,10 @@ DEFAULT_LOCAL_STEPS = 120
 #: group size of the group-depth lower bound, per d with an exact depth (cost per group:
 #: about 20 ms at 250 points in 3-D, 7 ms at 30 points in 4-D)
 GROUP_SIZE = {2: 10_000, 3: 250, 4: 30}
+#: larger group sizes tried in turn when the group bound at GROUP_SIZE[d] stays below a
+#: requested ``target`` (tighter, dearer: about 16 / 130 / 1,100 ms per 4-D group of 60 / 120
+#: / 250 points, 0.3 s per 3-D group of 1,000)
+GROUP_ESCALATE = {2: (), 3: (1000,), 4: (60, 120, 250)}
 
 
 @dataclass
@@ -360,6 +364,7 @@ def _bracket_one(
     n_random: int,
     steps: int,
     group_depths: bool = True,
+    target: int | None = None,
 ) -> Bracket:
     n, d = P.shape
     eq = np.nonzero(np.all(P == q, axis=1))[0]
@@ -372,6 +377,12 @@ def _bracket_one(
     grouped = None
     if group_depths and d in GROUP_SIZE and n > GROUP_SIZE[d]:
         grouped = _group_lower(P, q, rng)
+        for size in GROUP_ESCALATE[d] if target is not None else ():
+            if grouped is None or sum(grouped[1]) >= min(target, upper) or size >= n:
+                break
+            more = _group_lower(P, q, rng, size)
+            if more is not None and sum(more[1]) > sum(grouped[1]):
+                grouped = more
     alive = np.ones(n, dtype=bool)
     alive[eq] = False
     remaining = np.nonzero(alive)[0]
@@ -403,15 +414,15 @@ def _bracket_one(
     return br
 
 
-def _group_lower(P: np.ndarray, q: np.ndarray, rng: np.random.Generator):
-    """(groups, depths) of a random partition of X into groups G_j of about GROUP_SIZE[d]
-    points with depth(q; G_j) exact (``halfspace_depth``), or None for unscalable input. Every
-    closed halfspace containing q holds at least depth(q; G_j) points of each G_j, so
-    depth(q; X) >= sum_j depth(q; G_j)."""
+def _group_lower(P: np.ndarray, q: np.ndarray, rng: np.random.Generator, size: int | None = None):
+    """(groups, depths) of a random partition of X into groups G_j of about ``size`` points
+    (default GROUP_SIZE[d]) with depth(q; G_j) exact (``halfspace_depth``), or None for
+    unscalable input. Every closed halfspace containing q holds at least depth(q; G_j) points
+    of each G_j, so depth(q; X) >= sum_j depth(q; G_j)."""
     from .depth import halfspace_depth
 
     n, d = P.shape
-    k = -(-n // GROUP_SIZE[d])
+    k = -(-n // (GROUP_SIZE[d] if size is None else size))
     groups = [tuple(int(i) for i in g) for g in np.array_split(rng.permutation(n), k)]
     try:
         t = [int(halfspace_depth(P[list(g)], q[None, :])[0]) for g in groups]
@@ -476,6 +487,7 @@ def depth_brackets(
     random_directions: int = DEFAULT_RANDOM_DIRECTIONS,
     local_steps: int = DEFAULT_LOCAL_STEPS,
     group_depths: bool = True,
+    target: int | None = None,
 ) -> list[Bracket]:
     """The certified :class:`Bracket` of every query (module docstring).
 
@@ -483,7 +495,10 @@ def depth_brackets(
     generator (the bounds are certified for any seed; only their tightness depends on it).
     exact_budget: most subsets R the exact enumeration visits per query (0: bounds only).
     group_depths: for d = 2, 3, 4 and n > GROUP_SIZE[d], also try the group-depth lower bound
-    (module docstring).
+    (module docstring). target: when the group bound at GROUP_SIZE[d] is below
+    min(target, upper), larger groups (GROUP_ESCALATE[d]) are tried in turn until it is not
+    (e.g. target = a declared guarantee g: a bracket that can prove depth >= g tries harder;
+    None: GROUP_SIZE only). Every bound stays certified; only tightness and cost change.
     Indices in the certificates refer to rows of ``points``.
     """
     for name, v, lo in (
@@ -494,6 +509,10 @@ def depth_brackets(
     ):
         if isinstance(v, bool) or not isinstance(v, int | np.integer) or v < lo:
             raise ParameterError(name, f"must be an integer >= {lo}; got {v!r}")
+    if target is not None and (
+        isinstance(target, bool) or not isinstance(target, int | np.integer) or target < 0
+    ):
+        raise ParameterError("target", f"must be None or an integer >= 0; got {target!r}")
     P, Q = _prepare(points, queries)
     out = []
     for k, q in enumerate(Q):
@@ -507,6 +526,7 @@ def depth_brackets(
                 int(random_directions),
                 int(local_steps),
                 bool(group_depths),
+                None if target is None else int(target),
             )
         )
     return out

@@ -816,7 +816,10 @@ def tukey_median(points) -> tuple[np.ndarray, dict]:
 def exact_centerpoint(points) -> tuple[np.ndarray, dict]:
     """The registry's ``exact``: ``tukey_median`` for d = 1 and for n <= MAX_N[d], else the
     cutting-plane centerpoint (module docstring, "Method choice"). Returns (point, certificate);
-    ``certificate["depth"]`` is the exact depth (>= ceil(n/(d+1)), or DegenerateInputError)."""
+    ``certificate["depth"]`` is the exact depth (>= ceil(n/(d+1)), or DegenerateInputError),
+    except for the cutting-plane method at n > ``cutting_plane.GROUP_CERT_MIN_N[d]`` (d = 3:
+    2000, d = 4: 200), whose certificate may instead be ``depth_lower_bound`` >= ceil(n/(d+1)),
+    a sum of exact group depths (``depth_method`` says which)."""
     pts = as_points(points)
     n, d = pts.shape
     if d == 1 or d > 4 or n <= MAX_N[d]:
@@ -838,7 +841,10 @@ def _compute_batch(sets: np.ndarray, rng: np.random.Generator):
     depths = np.empty(B, dtype=np.int64)
     for b in range(B):
         p, cert = exact_centerpoint(sets[b])
-        points[b], depths[b] = p, cert["depth"]
+        # a group-depth certificate (large n, cutting_plane.GROUP_CERT_MIN_N) is a lower bound:
+        # the batch contract is exact depths, so they are computed here
+        dep = cert["depth"] if "depth" in cert else halfspace_depth(sets[b], p[None, :])[0]
+        points[b], depths[b] = p, dep
     return points, depths
 
 
