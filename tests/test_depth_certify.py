@@ -183,3 +183,36 @@ def test_pool_systems_are_the_plain_enumeration():
             expect.append(sysp)
         got = _certify._pool_systems(order)
         assert [g.tolist() for g in got] == expect
+
+
+coord2 = st.floats(-1.0, 1.0, allow_nan=False, allow_subnormal=False)
+
+
+@settings(max_examples=scaled(40))
+@given(
+    base=st.lists(coord2, min_size=2, max_size=2),
+    n_near=st.integers(3, 8),
+    offs=ulps,
+    outliers=st.lists(st.lists(coord2, min_size=2, max_size=2), min_size=1, max_size=3),
+)
+def test_2d_vertex_equals_plain_search_on_collapsed_clusters(base, n_near, offs, outliers):
+    """d = 2 (``_search2``, integer distance comparisons): the vertex of the plain search on
+    the sets that reach it in the paper-2d dynamics (a collapsed cluster plus faulty points)."""
+    P = _cluster(base, n_near, offs, outliers)
+    k = (P.shape[0] + 2) // 3
+    hint = P[:n_near].mean(axis=0)
+    assert region_vertex(P, k, hint) == _plain_region_vertex(P, k, hint)
+
+
+@settings(max_examples=scaled(40))
+@given(
+    pts=st.lists(st.lists(st.integers(-3, 3), min_size=2, max_size=2), min_size=3, max_size=9),
+    hint=st.lists(st.integers(-2, 2), min_size=2, max_size=2),
+    level=st.integers(0, 2),
+)
+def test_2d_vertex_equals_plain_search_on_integer_sets(pts, hint, level):
+    """d = 2 on small integer sets (duplicates, collinear subsets, ties of distance), at the
+    centerpoint level and the levels just above it."""
+    P = np.array(pts, dtype=np.float64)
+    k = (P.shape[0] + 2) // 3 + level
+    assert region_vertex(P, k, np.array(hint, float)) == _plain_region_vertex(P, k, hint)

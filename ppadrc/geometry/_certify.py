@@ -384,43 +384,63 @@ def region_vertex(P: np.ndarray, k: int, hint: np.ndarray) -> list[Fraction] | N
     order = sorted(range(len(cons)), key=lambda i: dist(cons[i]))
     if d == 3:
         return _search3(cons, order, H, shift)
-    tried: set[tuple[int, ...]] = set()
-    best: tuple[Fraction, list[Fraction]] | None = None
+    return _search2(cons, order, Hn, shift)
+
+
+def _search2(cons, order, Hi, shift):
+    """``region_vertex`` for d = 2: the systems of the two pools in order, each solved by
+    Cramer's rule (the integers of ``_solve``), kept iff n . num >= beta D0 for every
+    constraint; the inside vertex of least distance to the hint wins (the first on ties).
+    Distances are compared as integers: with the hint H integral (``_to_ints``),
+    |num/(D0 2^s) - H/2^s|^2 = e / (D0^2 4^s), e = |num - D0 H|^2, so e/D0^2 is compared by
+    cross-multiplication (the same order as the exact Fractions)."""
+    hx, hy = Hi
+    tried: set[tuple[int, int]] = set()
+    best: tuple[int, int, int, int] | None = None  # (e, D0, u0, u1)
     budget = MAX_SYSTEMS
     # membership checks run over ``check``, a permutation of the constraints kept in
     # move-to-front order (the constraint that rejected the last candidate is tried first):
     # the verdict of all(...) does not depend on the order, only its cost does
-    check = list(cons)
-    for pool in (order[: _NEAREST[d]], order):
-        for T in itertools.combinations(pool, d):
-            key = tuple(sorted(T))
+    check = [(n[0], n[1], beta) for n, beta in cons]
+    flat = [(n[0], n[1], beta) for n, beta in cons]
+    for pool in (order[: _NEAREST[2]], order):
+        for i, j in itertools.combinations(pool, 2):
+            key = (i, j) if i < j else (j, i)
             if key in tried:
                 continue
             tried.add(key)
             budget -= 1
             if budget < 0:
                 break
-            sol = _solve(cons, T, d)
-            if sol is None:
+            a0, a1, b0 = flat[i]
+            c0, c1, b1 = flat[j]
+            D0 = a0 * c1 - a1 * c0
+            if D0 == 0:
                 continue
-            D0, num = sol
+            u0 = b0 * c1 - a1 * b1
+            u1 = a0 * b1 - b0 * c0
+            if D0 < 0:
+                D0, u0, u1 = -D0, -u0, -u1
             # exact membership: n . (num / D0) >= beta  <=>  n . num >= beta * D0
             inside = True
-            u0, u1 = num  # d = 2 here (d = 3 is _search3)
-            for pos, (n, beta) in enumerate(check):
-                if n[0] * u0 + n[1] * u1 < beta * D0:
+            for pos, (n0, n1, beta) in enumerate(check):
+                if n0 * u0 + n1 * u1 < beta * D0:
                     inside = False
                     if pos:
                         check.insert(0, check.pop(pos))
                     break
             if inside:
-                v = [Fraction(x, D0 << shift) for x in num]
-                dd = sum((vc - Fraction(h) / (1 << shift)) ** 2 for vc, h in zip(v, H))
-                if best is None or dd < best[0]:
-                    best = (dd, v)
+                ex = u0 - D0 * hx
+                ey = u1 - D0 * hy
+                e = ex * ex + ey * ey
+                if best is None or e * best[1] * best[1] < best[0] * D0 * D0:
+                    best = (e, D0, u0, u1)
         if best is not None or budget < 0:
             break
-    return None if best is None else best[1]
+    if best is None:
+        return None
+    _, D0, u0, u1 = best
+    return [Fraction(u0, D0 << shift), Fraction(u1, D0 << shift)]
 
 
 def _pool_systems(order: list[int]) -> list[np.ndarray]:
