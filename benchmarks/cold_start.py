@@ -10,8 +10,13 @@ With ``--prime "ARGS"`` the copy first runs ``ppadrc ARGS`` (timed separately, e
 ``--prime "verify --claims T1-safety --profile tiny"``) and the "cold" figure is then the first
 simulate after it: it shows whether that command left the kernels compiled in the cache.
 
+Both runs must give bit-identical final values (``cold_equals_warm``; compiling in parallel
+changes no result). ``--repeat K`` measures K fresh copies one after the other and adds the
+median / min / max of the wall times.
+
 Usage: ``python benchmarks/cold_start.py [--scenario paper-2d] [--runs N] [--workers W]
-[--prime ARGS]`` (defaults: the scenario's own runs, the CLI's default workers, no priming).
+[--prime ARGS] [--repeat K]`` (defaults: the scenario's own runs, the CLI's default workers, no
+priming, one copy).
 """
 
 from __future__ import annotations
@@ -21,11 +26,14 @@ import json
 import os
 import shlex
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
+
+import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -36,7 +44,29 @@ def main() -> None:
     ap.add_argument("--runs", type=int, default=None)
     ap.add_argument("--workers", type=int, default=None)
     ap.add_argument("--prime", default=None, help="ppadrc arguments run in the copy first")
+    ap.add_argument("--repeat", type=int, default=1, help="fresh copies measured in turn")
     args = ap.parse_args()
+    if args.repeat < 1:
+        ap.error("--repeat must be >= 1")
+    results = [measure(args) for _ in range(args.repeat)]
+    if args.repeat == 1:
+        print(json.dumps(results[0], indent=1))
+        return
+    summary = {}
+    for label in ("cold", "warm"):
+        walls = [r[label]["wall_s"] for r in results]
+        summary[label] = {
+            "wall_s": walls,
+            "median_s": round(statistics.median(walls), 2),
+            "min_s": min(walls),
+            "max_s": max(walls),
+        }
+    summary["cold_equals_warm"] = all(r["cold_equals_warm"] for r in results)
+    print(json.dumps({"runs": results, "summary": summary}, indent=1))
+
+
+def measure(args) -> dict:
+    """One fresh package copy: the cold and the warm run (module docstring)."""
     with tempfile.TemporaryDirectory(prefix="ppadrc-cold-") as tmp:
         tmp = Path(tmp)
         shutil.copytree(
@@ -108,7 +138,11 @@ def main() -> None:
             }
             if label == "cold":
                 result["cache_files_written"] = len(list((tmp / "ppadrc").rglob("*.nbi")))
-    print(json.dumps(result, indent=1))
+        finals = [np.load(tmp / f"out-{label}" / "final_values.npz") for label in ("cold", "warm")]
+        result["cold_equals_warm"] = set(finals[0].files) == set(finals[1].files) and all(
+            np.array_equal(finals[0][k], finals[1][k], equal_nan=True) for k in finals[0].files
+        )
+    return result
 
 
 if __name__ == "__main__":
