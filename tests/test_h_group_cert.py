@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from ppadrc.bench import BenchSpec, run_bench
-from ppadrc.errors import ParameterError
+from ppadrc.errors import DegenerateInputError, ParameterError
 from ppadrc.geometry.cutting_plane import GROUP_CERT_MIN_N, cutting_plane_centerpoint, guarantee
 from ppadrc.geometry.depth import halfspace_depth
 from ppadrc.geometry.depth_bounds import GROUP_SIZE, depth_brackets, verify_bracket
@@ -118,3 +118,24 @@ def test_batch_skipped_when_exact_depth_is_out_of_reach():
     assert cell["batch"]["status"] == "skipped"
     assert cell["batch"]["reason"].startswith("batched depths are exact: n=20 > depth_max_n[3]")
     assert cell["depth"]["method"] == "certified_bounds"
+
+
+@pytest.mark.parametrize("d, n", [(3, 100), (4, 300)])
+def test_flat_up_to_rounding_is_refused_at_once(d, n):
+    """Points of a tilted hyperplane computed in floating point (the bench's near_degenerate
+    class): full-dimensional only by rounding noise; refused before any depth work."""
+    rng = np.random.default_rng(7)
+    q, _ = np.linalg.qr(rng.normal(size=(d, d)))
+    pts = rng.normal(size=(1, d)) + rng.normal(size=(n, d - 1)) @ q[:, : d - 1].T
+    with pytest.raises(DegenerateInputError, match="flat up to rounding") as exc:
+        cutting_plane_centerpoint(pts)
+    assert exc.value.guarantee == guarantee(n, d) and exc.value.best_depth == -1
+
+
+def test_thin_but_above_rounding_is_still_solved():
+    """A plane with 1e-12 noise is thin, not flat up to rounding: still certified."""
+    rng = np.random.default_rng(12)
+    pts = rng.normal(size=(200, 3))
+    pts[:, -1] = 0.1 * pts[:, :-1].sum(axis=1) + 1e-12 * rng.normal(size=200)
+    p, cert = cutting_plane_centerpoint(pts)
+    assert cert["depth"] == int(halfspace_depth(pts, p[None])[0]) >= guarantee(200, 3)

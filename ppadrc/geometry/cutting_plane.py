@@ -43,6 +43,14 @@ Algorithm (``cutting_plane_centerpoint``), with g = ceil(n/(d+1)):
    oracle found nothing (a region thinner than the LP's resolution, a region holding no float64
    point, or an oracle miss), further candidates are tried (dyadic roundings of the centre, data
    points near it) and otherwise ``DegenerateInputError`` is raised with the best depth found.
+5. Large n (d = 4: n > 200, d = 3: n > 2000, ``GROUP_CERT_MIN_N``): a single candidate is first
+   certified by a lower bound, the sum of its exact depths in the groups of a seeded random
+   partition (``depth_bounds._group_lower``, growing group sizes until the sum reaches g); only
+   if that stays below g is its exact depth computed. The certificate then carries
+   ``depth_lower_bound`` (>= g), ``groups`` and ``group_depths`` instead of ``depth``.
+6. d >= 3, data flat up to rounding (``FLAT_UP_TO_ROUNDING``: full-dimensional only by rounding
+   noise, e.g. points of a tilted plane computed in floating point): ``DegenerateInputError`` at
+   once (every orientation near such data needs exact arithmetic: no certificate is affordable).
 
 The returned point is a centerpoint (depth >= g), not the Tukey median: the method does not
 search the deepest level. Cost per iteration: O(m n) for m new cuts, one LP with the cuts so far,
@@ -74,6 +82,11 @@ _THIN = 2.0**-44  # Chebyshev radius (relative to the frame) below which the reg
 #: depth costs O(n^{d-1} log n) per query there (4-D n = 1000: about 35 s), the group bound
 #: O(n / m) exact depths of m = ``depth_bounds.GROUP_SIZE[d]`` points
 GROUP_CERT_MIN_N = {3: 2000, 4: 200}
+#: d >= 3 and full-dimensional data whose central points' smallest principal spread is below
+#: this fraction of the largest: flat up to rounding (the 3-D / 4-D determinant filters err by
+#: about 28 / 68 eps = 2**-47 / 2**-46 of the permanent, so nearly every orientation near such
+#: data falls to exact arithmetic); refused with DegenerateInputError before any depth work
+FLAT_UP_TO_ROUNDING = 2.0**-46
 
 
 def guarantee(n: int, d: int) -> int:
@@ -327,6 +340,8 @@ class _Solver:
         _, S, Vt = np.linalg.svd(C, full_matrices=False) if C.shape[0] >= self.d else (0, 0, 0)
         if np.ndim(S) == 0 or S.size < self.d or S[0] == 0.0:
             S, Vt = np.full(self.d, span), np.eye(self.d)
+        #: smallest / largest principal spread of the central points (0 when flat exactly)
+        self.flatness = float(S[-1] / S[0])
         S = np.maximum(S / math.sqrt(max(C.shape[0], 1)), S[0] * 2.0**-44)
         self.c, self.S, self.Vt = c, S, Vt
         self.es = math.frexp(float(S[0]))[1]
@@ -441,9 +456,13 @@ def cutting_plane_centerpoint(points) -> tuple[np.ndarray, dict]:
     """A point of exact Tukey depth >= ceil(n/(d+1)) of ``points`` (n, d), 2 <= d <= 4.
 
     Returns (point (d,), certificate). ``certificate["depth"]`` is the exact depth of the point
-    (``halfspace_depth``), always >= ``certificate["guarantee"]`` = ceil(n/(d+1)); otherwise
-    ``DegenerateInputError`` is raised (attributes ``guarantee``, ``best_depth``). Other keys:
-    method, candidate (which candidate won), n_cuts, n_lp, n_oracle, n_exact_depths,
+    (``halfspace_depth``), always >= ``certificate["guarantee"]`` = ceil(n/(d+1)); at large n
+    (``GROUP_CERT_MIN_N``) it may instead be ``certificate["depth_lower_bound"]`` >= g, a sum of
+    exact group depths (``depth_method``: "exact" or "group_depths", with ``groups``,
+    ``group_depths``); otherwise ``DegenerateInputError`` is raised (attributes ``guarantee``,
+    ``best_depth``), also at once for d >= 3 data flat up to rounding
+    (``FLAT_UP_TO_ROUNDING``). Other keys: method, candidate (which candidate won), n_cuts,
+    n_lp, n_oracle, n_exact_depths, n_group_bounds,
     frame_margin (Chebyshev radius of the final outer polytope in the whitened frame, where the
     central points have unit spread: a proxy for the thickness of D_g, not a certified
     quantity), affine_dim, chart_coordinates (r < d).
@@ -490,6 +509,18 @@ def cutting_plane_centerpoint(points) -> tuple[np.ndarray, dict]:
                 return _group_bound(pts, np.ldexp(x, e))
 
         sol = _Solver(P, g, lambda X: exact_depths(np.ldexp(X, e)), bound)
+        if d >= 3 and sol.flatness < FLAT_UP_TO_ROUNDING:
+            err = DegenerateInputError(
+                f"cutting-plane: the n={n} points in R^{d} are flat up to rounding (their "
+                f"central points' smallest principal spread is {sol.flatness:.3g} of the largest"
+                f", below {FLAT_UP_TO_ROUNDING:.3g}): full-dimensional only by rounding noise, "
+                "so every orientation near them is decided in exact arithmetic and no depth "
+                "certificate is affordable (the exact depth of one candidate took 0.35 s at "
+                "n=100 in 3-D, 16 s for the group bound at n=1000 in 4-D). Refused; project the "
+                "data onto its flat (affine dimension r < d is solved exactly in a chart)."
+            )
+            err.guarantee, err.best_depth = g, -1
+            raise err
         sol.solve()
         dep, x, src = sol.best
         point = None if x is None else np.ldexp(x, e)

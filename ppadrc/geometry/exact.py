@@ -858,8 +858,10 @@ register(
         "separation oracle); every point verified with the exact depth; numba batch kernel "
         f"for d=3, n <= {BATCH_MAX_N}",
         guarantee=guarantee,
-        guarantee_text="ceil(n/(d+1)) (centerpoint theorem), verified exactly; "
-        "DegenerateInputError when no float64 point reaches it",
+        guarantee_text="ceil(n/(d+1)) (centerpoint theorem), verified exactly (at large n in "
+        "d=3, 4 by a sum of exact group depths); DegenerateInputError when no float64 point "
+        "reaching it is found, and at once for cutting-plane inputs in d=3, 4 that are flat "
+        "up to rounding (cutting_plane.FLAT_UP_TO_ROUNDING)",
         complexity="n <= MAX_N[d]: O(n^(d+1)) exact orientation tests + O(log n) LPs with "
         "O(n^d) rows; larger n: per cutting-plane round O(m n) cuts, one small LP, an oracle of "
         "O(n log n) (d=2) / O(s n log n) (d=3, 4), plus the exact depth of the candidate",
