@@ -74,7 +74,11 @@ Method choice of the registry entry ``exact`` (``exact_centerpoint``), by (n, d)
   numerically empty levels; results unchanged from earlier versions);
 * d = 2, 3, 4 and n > MAX_N[d]: ``cutting_plane.cutting_plane_centerpoint``: a point of exact
   depth >= ceil(n/(d+1)) (a centerpoint, not necessarily the deepest point), certified by its
-  exact depth, without enumerating the O(n^d) halfspaces. No n limit: its memory is O(n) for the
+  exact depth (for d = 4, n > 200 and d = 3, n > 2000 by a sum of exact group depths >= g,
+  ``certificate["depth_lower_bound"]``), without enumerating the O(n^d) halfspaces; d >= 3
+  data flat up to rounding (``cutting_plane.FLAT_UP_TO_ROUNDING``) raise DegenerateInputError
+  at once (the registry's ``guarantee_text`` is kept verbatim: stored reports quote it). No n
+  limit: its memory is O(n) for the
   data plus O(4e6) floats of oracle work buffers; time grows with the exact depth
   (d = 3: O(n^2 log n), d = 4: O(n^3 log n) per verified candidate).
 
@@ -858,10 +862,8 @@ register(
         "separation oracle); every point verified with the exact depth; numba batch kernel "
         f"for d=3, n <= {BATCH_MAX_N}",
         guarantee=guarantee,
-        guarantee_text="ceil(n/(d+1)) (centerpoint theorem), verified exactly (at large n in "
-        "d=3, 4 by a sum of exact group depths); DegenerateInputError when no float64 point "
-        "reaching it is found, and at once for cutting-plane inputs in d=3, 4 that are flat "
-        "up to rounding (cutting_plane.FLAT_UP_TO_ROUNDING)",
+        guarantee_text="ceil(n/(d+1)) (centerpoint theorem), verified exactly; "
+        "DegenerateInputError when no float64 point reaches it",
         complexity="n <= MAX_N[d]: O(n^(d+1)) exact orientation tests + O(log n) LPs with "
         "O(n^d) rows; larger n: per cutting-plane round O(m n) cuts, one small LP, an oracle of "
         "O(n log n) (d=2) / O(s n log n) (d=3, 4), plus the exact depth of the candidate",
