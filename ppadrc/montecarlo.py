@@ -375,8 +375,11 @@ def load_scenario_cli(name_or_path: str) -> Scenario:
 def simulate_cli(args) -> dict[str, Any]:
     """``ppadrc simulate``: writes DIR/final_values.npz and DIR/summary.json; returns summary."""
     workers = default_workers() if args.workers is None else args.workers
-    if isinstance(workers, int) and workers > 1:
+    chunk = DEFAULT_CHUNK if args.chunk is None else args.chunk
+    several_chunks = args.runs is None or not isinstance(chunk, int) or args.runs > chunk
+    if isinstance(workers, int) and workers > 1 and several_chunks:
         # on a cold cache the kernel's first compile jobs start now, before the registry import
+        # (only when the runs may use worker processes, the path that compiles in parallel)
         precompile.start_early(args.scenario)
     try:
         return _simulate_cli(args, workers)
