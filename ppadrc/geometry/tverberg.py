@@ -133,7 +133,7 @@ def _carath_batch(x: np.ndarray, w: np.ndarray) -> np.ndarray:
             ],
             axis=1,
         )
-        _, sv, vh = np.linalg.svd(a)
+        _, sv, vh = np.linalg.svd(a, full_matrices=False)  # U is not used
         need = (sv[:, -1] <= 1e-11 * sv[:, 0]) & (cnt > 1)
         todo = todo[need]
         if todo.size == 0:
