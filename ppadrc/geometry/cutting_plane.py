@@ -597,17 +597,20 @@ def _group_bound(pts: np.ndarray, q: np.ndarray) -> tuple[int, dict]:
     G_j, every closed halfspace containing q holds at least depth(q; G_j) points of each G_j,
     so depth(q) >= sum_j depth(q; G_j), each term an exact ``halfspace_depth``
     (``depth_bounds._group_lower``: a seeded random partition into groups of about
-    GROUP_SIZE[d] points, then the larger GROUP_ESCALATE[d] in turn while the sum is below
-    ceil(n/(d+1))). Returns (bound, evidence) ((-1, {}) for unscalable input)."""
+    GROUP_SIZE[d] points, then the larger GROUP_ESCALATE[d] in turn, then three more partitions
+    at the two largest sizes, while the sum is below ceil(n/(d+1))). Returns (bound, evidence)
+    ((-1, {}) for unscalable input)."""
     from .depth_bounds import GROUP_ESCALATE, GROUP_SIZE, _group_lower
 
     n, d = pts.shape
     g = guarantee(n, d)
     best = (-1, {})
-    for size in (GROUP_SIZE[d], *GROUP_ESCALATE[d]):
-        if size >= n:
-            break
-        got = _group_lower(pts, q, np.random.default_rng(0), size)
+    sizes = [s for s in (GROUP_SIZE[d], *GROUP_ESCALATE[d]) if s < n]
+    # growing sizes with partition seed 0, then other partitions at the two largest sizes
+    # (the bound varies by about +-5 % between partitions; each one is certified)
+    tries = [(s, 0) for s in sizes] + [(s, r) for r in (1, 2, 3) for s in sizes[-2:]]
+    for size, seed in tries:
+        got = _group_lower(pts, q, np.random.default_rng(seed), size)
         if got is None:
             return best
         groups, depths = got
