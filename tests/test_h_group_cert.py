@@ -82,25 +82,27 @@ def test_bracket_target_is_validated():
 
 def test_slow_calls_do_not_carry_over_the_method_switch():
     """exact in 2-D: n <= MAX_N[2] is the LP Tukey median, above it cutting planes. With a
-    tiny max_call_seconds every call is 'slow'; the cell just above the switch still runs, the
-    next one (same method as its slow predecessor) is skipped."""
+    tiny max_call_seconds every call is 'slow'; the cell just above the switch still runs in
+    full, the next one (same method as its slow predecessor) is a probe: warm-up and one timed
+    repeat, with time and depth."""
     n0, n1, n2 = 20, MAX_N[2] + 10, MAX_N[2] + 20
     spec = BenchSpec(
         algorithms=("exact",),
         dims=(2,),
         ns=(n0, n1, n2),
         distributions=("gaussian",),
-        repeats=1,
+        repeats=2,
         max_call_seconds=1e-9,
         crosscheck=(),
         baseline=(),
     )
     out = run_bench(spec, progress=False)
     by_n = {c["n"]: c for c in out["cells"]}
-    assert by_n[n0]["status"] == "ok"
-    assert by_n[n1]["status"] == "ok"
-    assert by_n[n2]["status"] == "skipped"
-    assert by_n[n2]["skip_reason"].startswith(f"a call at n={n1} already took")
+    assert by_n[n0]["status"] == "ok" and "probe" not in by_n[n0]
+    assert by_n[n1]["status"] == "ok" and "probe" not in by_n[n1]
+    assert by_n[n2]["status"] == "ok"
+    assert by_n[n2]["probe"].startswith(f"one timed repeat only: a call at n={n1} already took")
+    assert by_n[n2]["time"]["n"] == 1 and by_n[n2]["depth"]["count"] >= 1
 
 
 def test_batch_skipped_when_exact_depth_is_out_of_reach():

@@ -6,9 +6,11 @@ For each cell (n ascending within (algorithm, d, distribution)):
    not a cell of that algorithm;
 1. skipped, with the reason, if the registry refuses n (n > ``max_n``, or the algorithm raises
    ``ParameterError`` on the warm-up set, e.g. a cost limit inside it), if n is above the
-   default grid's cap (``BenchSpec.cap``), or if a smaller n of the same (algorithm, d,
-   distribution) already took > ``max_call_seconds`` (not across the method switch of
-   ``exact`` / ``exact2d``, ``_method_switch``);
+   default grid's cap (``BenchSpec.cap``), or if a call at a smaller n of the same (algorithm,
+   d, distribution) ran into ``call_timeout``; after a smaller n's call took >
+   ``max_call_seconds`` (not across the method switch of ``exact`` / ``exact2d``,
+   ``_method_switch``) the cell is a *probe*: its warm-up and one timed repeat only (``probe``
+   says why), so its time and depth are measured at the cost of two calls;
 2. one warm-up call on its own set (numba compilation, caches), timed and reported separately;
 3. ``repeats`` timed calls (``time.perf_counter``), each on its own set with its own seed,
    stopped early (and said so) once they used repeats * max_call_seconds or one ran past
@@ -29,6 +31,7 @@ field).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import platform
 import time
@@ -322,9 +325,10 @@ def run_bench(
         switch = _method_switch(alg, d)
         if slow is not None and switch is not None and slow_n <= switch < n:
             slow = None  # the slow call used the other method
+        timed_out = slow is not None and slow.endswith("(timeout)")
         reason = (
             _refusal(alg, n, d)
-            or slow
+            or (slow if timed_out else None)
             or (f"n > n_cap[{d}]={cap} (default grid, run time)" if cap and n > cap else None)
         )
         if reason is not None:
@@ -341,7 +345,10 @@ def run_bench(
             bar.update()
             continue
         t_cell = time.perf_counter()
-        cell, worst, bounds = run_cell(alg, spec, d, n, dist, first=(name, d) not in seen)
+        cell_spec = spec if slow is None else dataclasses.replace(spec, repeats=1)
+        cell, worst, bounds = run_cell(alg, cell_spec, d, n, dist, first=(name, d) not in seen)
+        if slow is not None:
+            cell["probe"] = f"one timed repeat only: {slow}"
         seen.add((name, d))
         # everything of the cell: warm-up, repeats, depth evaluation, batch
         cell["cell_s"] = time.perf_counter() - t_cell

@@ -14,10 +14,11 @@ Limits that keep a run bounded are data too, and each is reported when it skips 
   (:func:`ppadrc.geometry.depth_bounds.depth_brackets`, exact when the two meet; its subset
   enumeration visits at most ``bounds_exact_budget`` subsets per point), with this reason.
 * ``max_call_seconds``: once one call of an algorithm took longer than this at some n, the
-  larger n of the same (algorithm, d, distribution) are skipped (recorded, with the time that
-  caused it), except across a registry entry's method switch (``exact``: ``exact.MAX_N[d]``,
-  ``exact2d``: ``KERNEL_MAX_N``: the method above it has another cost); the timed repeats of a
-  cell stop once they used repeats * max_call_seconds.
+  larger n of the same (algorithm, d, distribution) are probes: their warm-up and one timed
+  repeat only (recorded as ``probe``, with the time that caused it), except across a registry
+  entry's method switch (``exact``: ``exact.MAX_N[d]``, ``exact2d``: ``KERNEL_MAX_N``: the
+  method above it has another cost, so the cell runs in full); the timed repeats of a cell stop
+  once they used repeats * max_call_seconds.
 * ``call_timeout``: a call still running after this many seconds is interrupted (SIGALRM, main
   thread only) and recorded as a timeout (the warm-up call of the first cell of an (algorithm,
   d), which may compile numba kernels, gets ``warmup_timeout``); larger n of the same

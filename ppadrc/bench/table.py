@@ -62,6 +62,8 @@ def cell_rows(result: dict[str, Any]) -> list[str]:
             check += f"; {c['degenerate']} declared DegenerateInputError"
         if c.get("depth_source"):
             check += "; depth of the warm-up call's point (no timed call returned one)"
+        if c.get("probe"):
+            check += "; probe (one timed repeat: a smaller n was slow)"
         method = dep.get("method", "–") if dep.get("count") else "–"
         if method == "certified_bounds":
             if dep.get("exact") == dep["count"]:
