@@ -382,12 +382,12 @@ def simulate_cli(args) -> dict[str, Any]:
         # (only when the runs may use worker processes, the path that compiles in parallel)
         precompile.start_early(args.scenario)
     try:
-        return _simulate_cli(args, workers)
+        return _simulate_cli(args, workers, chunk)
     finally:
         precompile.stop_early()
 
 
-def _simulate_cli(args, workers: int) -> dict[str, Any]:
+def _simulate_cli(args, workers: int, chunk: int) -> dict[str, Any]:
     sc = load_scenario_cli(args.scenario)
     changes = {}
     if args.iterations is not None:
@@ -397,7 +397,6 @@ def _simulate_cli(args, workers: int) -> dict[str, Any]:
     if changes:
         sc = sc.replace(**changes)
     runs = args.runs if args.runs is not None else sc.runs
-    chunk = DEFAULT_CHUNK if args.chunk is None else args.chunk
     if args.record_every < 0:
         raise ParameterError(
             "record_every",
@@ -416,7 +415,7 @@ def _simulate_cli(args, workers: int) -> dict[str, Any]:
         chunk=chunk,
         checkpoint_dir=out / ".checkpoint",
         progress=not args.no_progress,
-        prefetch=("cvxpy", "ppadrc.geometry.hull"),  # for ``summarize``, while workers run
+        prefetch=("cvxpy", "ppadrc.geometry.hull"),  # for ``summarize``, while a core is idle
     )
     wall = time.perf_counter() - t0
     arrays = {

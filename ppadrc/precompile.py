@@ -304,7 +304,8 @@ def compile_kernels(sc, seed: int, *, parallel: bool = True, prefetch: tuple = (
             if tail:
                 scenario_file = _write_scenario(sc)
                 hyp = start_child("hypotheses", str(scenario_file)) if scenario_file else None
-                children.extend([hyp] if hyp is not None else [])
+                if hyp is not None:
+                    children.append(hyp)
             if prefetch:
                 fetch = threading.Thread(target=import_modules, args=(prefetch,))
                 fetch.start()
