@@ -138,19 +138,20 @@ TVERBERG_STOPS = pytest.mark.xfail(
     strict=True,
     raises=AssertionError,
     reason="finding: tverberg stops on sets where a double of depth g exists (d = 3, 4); "
-    "d = 3 pinned: tests/data/tverberg_stop_d3.json",
+    "pinned: tests/data/tverberg_stop_d3.json, tests/data/tverberg_stop_d4.json",
 )
 
-#: the first failing example of the d = 3 case, pinned (``@example``): which examples the search
-#: generates depends on the Hypothesis version and on the test's source, so without it the
-#: strict xfail would hinge on the search finding the case again
-_PINNED_DATA = Path(__file__).parent / "data" / "tverberg_stop_d3.json"
+#: the first failing example of the d = 3 and d = 4 cases, pinned (``@example``): which examples
+#: the search generates depends on the Hypothesis version, the profile and the test's source, so
+#: without them the strict xfail would hinge on the search finding the case again (d = 4 was
+#: found only by the ``thorough`` profile's search; ``fast`` XPASSed)
+_PINNED_DATA = {d: Path(__file__).parent / "data" / f"tverberg_stop_d{d}.json" for d in (3, 4)}
 
 
 def _pinned_examples(d: int, alg: str) -> list[tuple[Scenario, int]]:
-    if (d, alg) != (3, "tverberg"):
+    if alg != "tverberg" or d not in _PINNED_DATA:
         return []
-    data = json.loads(_PINNED_DATA.read_text())
+    data = json.loads(_PINNED_DATA[d].read_text())
     return [(Scenario.from_json(data["scenario"]), int(data["seed"]))]
 
 
