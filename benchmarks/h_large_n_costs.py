@@ -19,8 +19,10 @@ import time
 import numpy as np
 
 
-def _fit(ns: list[int], ts: list[float]) -> float:
-    return float(np.polyfit(np.log(ns), np.log(ts), 1)[0])
+def _fit(ns: list[int], ts: list[float]) -> tuple[float, float]:
+    """(log-log exponent k of the times, the time extrapolated to n = 10^4 from the last n)."""
+    k = float(np.polyfit(np.log(ns), np.log(ts), 1)[0])
+    return k, ts[-1] * (10_000 / ns[-1]) ** k
 
 
 def depth4(ns: list[int]) -> None:
@@ -36,8 +38,7 @@ def depth4(ns: list[int]) -> None:
         ts.append(time.perf_counter() - t)
         print(f"depth4 n={n} depth={dep} seconds={ts[-1]:.3f}", flush=True)
     if len(ns) >= 2:
-        k = _fit(ns, ts)
-        est = ts[-1] * (10_000 / ns[-1]) ** k
+        k, est = _fit(ns, ts)
         print(f"depth4 exponent={k:.2f} extrapolated n=10000: {est:.3g} s ({est / 3600:.3g} h)")
 
 
@@ -79,8 +80,7 @@ def tverberg(dims: list[int], ns: list[int]) -> None:
             ts.append(time.perf_counter() - t)
             print(f"tverberg d={d} n={n} seconds={ts[-1]:.2f}", flush=True)
         if len(ns) >= 2:
-            k = _fit(ns, ts)
-            est = ts[-1] * (10_000 / ns[-1]) ** k
+            k, est = _fit(ns, ts)
             print(f"tverberg d={d} exponent={k:.2f} extrapolated n=10000: {est:.3g} s")
 
 
