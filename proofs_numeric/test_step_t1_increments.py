@@ -1,21 +1,15 @@
 """step/T1-increments (eq. weak): E‖x_i(t+1) − x_i(t)‖² → 0 (a limit: consistent or
 inconclusive).
 
-Known gap, pinned: at the ``tiny`` profile (short horizons, few runs) the decrease of the
-increments is resolved on few of the generated cases (6 of the 30 derandomized ones; the others
-are ``inconclusive``: the decrease is not resolved within the horizon), far below the property's
-conclusive share (>= 60 %); with 3 examples the share was met or not by the luck of the draw.
-No example database (``database=None``): the draw is the same on every machine. The strict
-xfail (``raises=TooFewConclusive``, so a refutation still fails the run) fails as soon as the
-share is met again (then remove it).
+The step's cases draw horizons T >= 4 (``strategy_kwargs``): at T = 1 the check compares D(0)
+with itself and can only be inconclusive. No example database (``database=None``): the draw
+is the same on every machine.
 """
 
 import numpy as np
-import pytest
 from _steps_helpers import examples
 from hypothesis import given, settings
 
-from ppadrc.errors import TooFewConclusive
 from ppadrc.proofs.registry import get_step
 from ppadrc.proofs.theorem1 import check_decreasing
 from ppadrc.testing.assertions import check_step, claim_property
@@ -23,11 +17,6 @@ from ppadrc.testing.assertions import check_step, claim_property
 STEP = get_step("step/T1-increments")
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=TooFewConclusive,
-    reason="step/T1-increments mostly inconclusive at the tiny profile's horizon and run counts",
-)
 @claim_property(STEP.id)
 @settings(max_examples=examples(0.5), database=None)  # reproducible: no stored targets
 @given(case=STEP.strategy("tiny"))
@@ -40,3 +29,38 @@ def test_holds_on_paper_2d_and_flat_is_inconclusive():
     assert v.status == "consistent"
     flat = np.full(50, 0.3) + np.linspace(0, 1e-3, 50)
     assert check_decreasing(flat, flat[::-1], 0.01, 0.0, "D").details["inconclusive"]
+
+
+def test_increments_from_the_transcript_equal_the_decomposition_s():
+    """The step reads the increments off the transcript; the decomposition (ltv) holds the same
+    x̄(t), so both give the same bits."""
+    import json
+
+    from ppadrc.proofs import ltv
+    from ppadrc.proofs.theorem1 import _increments, summaries
+
+    case = STEP.default_case("tiny")
+    blob = json.dumps(case["scenario"], sort_keys=True)
+    for k, r in enumerate(summaries(case, "confirm")[:20]):
+        half, last = _increments(blob, *ltv.run_index(case, "confirm", k))
+        assert np.array_equal(half, r["inc_half"]) and np.array_equal(last, r["inc_T"])
+        assert last.shape == (r["final"].shape[0],)
+
+
+def test_generated_horizons_are_long_enough_to_resolve_a_decrease():
+    from hypothesis import HealthCheck, given, settings
+
+    from ppadrc.claims.sampling import scenario_of
+
+    seen = []
+
+    @settings(
+        max_examples=20, derandomize=True, database=None, suppress_health_check=list(HealthCheck)
+    )
+    @given(case=STEP.strategy("tiny"))
+    def draw(case):
+        sc = scenario_of(case)
+        seen.append((sc.iterations, sc.dimension))
+
+    draw()
+    assert all(16 <= t <= 32 and d == 2 for t, d in seen), seen

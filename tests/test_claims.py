@@ -227,3 +227,14 @@ def test_t4_at_the_edge_gamma_l_within_rounding_of_1_minus_upsilon():
     }
     v, _ = get_claim("T4").check(case, 0.5)
     assert v.status == "consistent"
+
+
+def test_calibration_runs_default_and_case_override():
+    from ppadrc.claims.sampling import calibration_runs
+    from ppadrc.errors import ParameterError
+
+    assert calibration_runs({"runs_explore": 40, "runs_confirm": 150}) == 75
+    assert calibration_runs({"runs_explore": 100, "runs_confirm": 150}) == 100
+    assert calibration_runs({"runs_explore": 40, "runs_confirm": 150, "runs_calibrate": 600}) == 600
+    with pytest.raises(ParameterError, match="runs_calibrate"):
+        calibration_runs({"runs_explore": 40, "runs_confirm": 150, "runs_calibrate": 1})

@@ -67,7 +67,15 @@ def xi(case: dict[str, Any], phase: str) -> np.ndarray:
 
 
 def calibration_runs(case: dict[str, Any]) -> int:
-    """Runs of the calibration phase: half the confirmation's (at least the exploration's)."""
+    """Runs of the calibration phase: the case's ``runs_calibrate`` when it has one, else half
+    the confirmation's (at least the exploration's)."""
+    if "runs_calibrate" in case:
+        runs = int(case["runs_calibrate"])
+        if runs < 2:
+            from ..errors import ParameterError
+
+            raise ParameterError("runs_calibrate", f"must be at least 2; got {runs}")
+        return runs
     return max(int(case["runs_explore"]), int(case["runs_confirm"]) // 2)
 
 

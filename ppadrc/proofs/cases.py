@@ -69,6 +69,7 @@ def scenario_cases(
     *,
     d: int | None = None,
     max_iterations: int | None = None,
+    min_iterations: int = 1,
     partial_noise: bool | None = None,
     max_normal: int = 6,
     max_faulty: int = 2,
@@ -77,7 +78,8 @@ def scenario_cases(
     """Scenario cases from :func:`ppadrc.testing.strategies.scenarios` (paper's reading, with
     noise). ``deterministic``: the noise is the only randomness (fixed graphs, deterministic
     faulty strategies, constant step size γ_i(t) = γ_l) — the setting in which the proofs treat
-    M(t) as given."""
+    M(t) as given. ``min_iterations``: the least horizon T drawn (a limit checked between T/2
+    and T needs T >= 2)."""
     from ..testing.strategies import scenarios
 
     p = RUNS[profile]
@@ -95,7 +97,8 @@ def scenario_cases(
             d=dd,
             noise=True,
             include_self=False,
-            max_iterations=T,
+            max_iterations=max(T, min_iterations),
+            min_iterations=min_iterations,
             max_normal=max(max_normal, 7) if dd >= 3 else max_normal,
             max_faulty=max_faulty,
             partial_noise=partial_noise,

@@ -84,6 +84,21 @@ def _summary(blob: str, seed: int, run: int) -> dict[str, Any]:
     }
 
 
+@functools.lru_cache(maxsize=8192)
+def _increments(blob: str, seed: int, run: int) -> tuple[np.ndarray, np.ndarray]:
+    """(‖x_i(T/2) − x_i(T/2−1)‖², ‖x_i(T) − x_i(T−1)‖²) per normal agent i of one run, from
+    its transcript (the same x̄(t) as :func:`_summary`'s ``inc_half`` / ``inc_T``, without
+    the decomposition's LPs)."""
+    sc = scenario_of({"scenario": json.loads(blob)})
+    tr, _ = ltv._transcript(blob, seed, run)
+    X = np.concatenate([tr.X, tr.final[None]], axis=0)
+    T = sc.iterations
+    half = max(1, T // 2)
+    dx = X[1:] - X[:-1]
+    inc = np.einsum("tik,tik->ti", dx, dx)
+    return inc[half - 1], inc[T - 1]
+
+
 def summaries(case: dict[str, Any], phase: str) -> list[dict[str, Any]]:
     blob = json.dumps(case["scenario"], sort_keys=True)
     n = int(case["runs_explore" if phase == "explore" else "runs_confirm"])
@@ -409,14 +424,30 @@ class T1Increments(MCScenarioStep):
         "(Vanishing increments alone do not imply convergence; the geometric decay of the "
         "noise is what makes them summable.)"
     )
+    #: the least horizon of the generated cases
+    min_horizon = 32
+
+    def strategy(self, profile: str = "tiny"):
+        """Scenario cases in d = 2 with horizons T in [H/2, H], H = max(profile's T,
+        ``min_horizon``): a limit compared between T/2 and T is resolved only when the
+        increments have had time to decay (at T = 1 the two are the same D(0)); d = 3 cases at
+        such horizons cost the exact 3-D engine seconds per run."""
+        from .cases import RUNS, scenario_cases
+
+        h = max(int(RUNS[profile]["T"]), self.min_horizon)
+        return scenario_cases(profile, d=2, min_iterations=h // 2, max_iterations=h)
 
     def confirm(self, case, params, alpha):
-        s = summaries(case, "confirm")
+        blob = json.dumps(case["scenario"], sort_keys=True)
+        inc = [
+            _increments(blob, *ltv.run_index(case, "confirm", k))
+            for k in range(int(case["runs_confirm"]))
+        ]
         sc = scenario_of(case)
         scale = max(1.0, float(np.abs(sc.initial_states).max()))
         return check_decreasing(
-            np.array([r["inc_half"].max() for r in s]),
-            np.array([r["inc_T"].max() for r in s]),
+            np.array([h.max() for h, _ in inc]),
+            np.array([t.max() for _, t in inc]),
             alpha,
             (2.0**-40 * scale) ** 2,
             "D",

@@ -203,6 +203,7 @@ def scenarios(
     max_faulty: int = 3,
     max_iterations: int = 40,
     *,
+    min_iterations: int = 1,
     include_self: bool | None = None,
     graph_kinds: tuple[str, ...] = GRAPH_KINDS,
     fault_kinds: tuple[str, ...] | None = None,
@@ -216,7 +217,7 @@ def scenarios(
     d: dimension (1..10; the numba kernels run d = 2, 3, the generic path the rest). noise: λ > 0
     (True), λ = 0 (False) or either (None). include_self: the reading (None: either). graph_kinds:
     from ``complete``, ``random_in_neighbourhoods``, ``explicit``. fault_kinds: restricts the
-    fault strategy.
+    fault strategy. The horizon T is drawn from ``min_iterations .. max_iterations``.
     partial_noise: noise on a strict subset of the dimensions (True), on all (False), either
     (None); d = 1 has no strict subset, so there it is always on all. Initial states: small
     integers (duplicates, collinear subsets) or floats, 0.0 or
@@ -320,7 +321,7 @@ def scenarios(
             "graph": graph,
             "noise": {"scale": lam, "decay": ups, "dims": dims},
             "step_size": step,
-            "iterations": draw(st.integers(1, max_iterations)),
+            "iterations": draw(st.integers(min_iterations, max_iterations)),
             "runs": 10,
             "centerpoint": alg_name,
             "include_self": self_,
