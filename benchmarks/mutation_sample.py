@@ -1,0 +1,215 @@
+"""Mutation score of one module from a fixed random sample of its mutants, with a confidence
+interval.
+
+mutmut 2.5.1 enumerates the mutants (its operators, its mutant identities); this script draws a
+seeded sample of them without replacement, plants each one in the source file in turn, runs a
+command, and restores the file. A mutant is *killed* when the command exits non-zero (or times
+out), *survived* when it exits 0. Every mutant of the sample is kept in a JSON report
+(``ppadrc.mutation/v1``), written after each mutant, so an interrupted run resumes where it
+stopped (``--resume``). Survivors are triaged in the report's ``triage`` map (mutant key ->
+``{"verdict": "equivalent", "reason": ...}``); a survivor that a new test kills is re-run
+(``--rerun-survivors``) and then counts as killed.
+
+Score = killed / (sampled - equivalent). Over the module's N mutants the sample estimates the
+score of the whole module: the report states a Clopper-Pearson interval at level ``--alpha``
+for it (sampling without replacement from a finite population makes this interval
+conservative). With ``--sample`` >= N every mutant runs and the score is exact.
+
+The module is mutated in place: run it in a working tree of its own, and run nothing else there
+meanwhile. Usage (repository root, project environment):
+
+    python benchmarks/mutation_sample.py ppadrc/geometry/registry.py --sample 0 \
+        --runner "python -m pytest -x -q -p no:cacheprovider tests/test_guarantees.py" \
+        --out records/mutation/geometry-registry.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import difflib
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+SCHEMA = "ppadrc.mutation/v1"
+
+
+def _mutmut():
+    try:
+        import mutmut
+    except ImportError as exc:  # pragma: no cover - the extra is not installed
+        raise SystemExit('mutmut is needed: pip install -e ".[mutation]"') from exc
+    return mutmut
+
+
+def enumerate_mutants(path: str) -> list[dict]:
+    """Every mutant mutmut generates for ``path``, in mutmut's order: its line text, index on
+    that line and line number (mutmut's ``RelativeMutationID``)."""
+    mutmut = _mutmut()
+    source = Path(path).read_text()
+    ids = mutmut.list_mutations(mutmut.Context(source=source, filename=path))
+    return [{"line": m.line, "index": m.index, "line_number": m.line_number} for m in ids]
+
+
+def mutate_source(path: str, source: str, mutant: dict) -> str:
+    """``source`` with the one mutant applied (raises if mutmut no longer finds it)."""
+    mutmut = _mutmut()
+    mid = mutmut.RelativeMutationID(mutant["line"], mutant["index"], mutant["line_number"])
+    ctx = mutmut.Context(source=source, mutation_id=mid, filename=path)
+    mutated, count = mutmut.mutate(ctx)
+    if count != 1 or mutated == source:
+        raise RuntimeError(f"mutant {mutant} not found in {path}")
+    return mutated
+
+
+def mutant_key(m: dict) -> str:
+    return f"{m['line_number']}:{m['index']}"
+
+
+def draw_sample(n: int, k: int, seed: int) -> list[int]:
+    """Indices of the sampled mutants (all when ``k <= 0`` or ``k >= n``), sorted."""
+    if k <= 0 or k >= n:
+        return list(range(n))
+    return sorted(int(i) for i in np.random.default_rng(seed).choice(n, size=k, replace=False))
+
+
+def _diff(before: str, after: str) -> str:
+    lines = difflib.unified_diff(
+        before.splitlines(), after.splitlines(), lineterm="", n=0, fromfile="a", tofile="b"
+    )
+    return "\n".join(line for line in lines if not line.startswith(("---", "+++", "@@")))
+
+
+def score(report: dict, alpha: float) -> dict:
+    """Killed / (sampled − equivalent) with a Clopper–Pearson interval for the module's score."""
+    from scipy.stats import beta
+
+    triage = report.get("triage", {})
+    res = report["results"]
+    equivalent = [r["key"] for r in res if triage.get(r["key"], {}).get("verdict") == "equivalent"]
+    killed = sum(r["status"] in ("killed", "timeout") for r in res)
+    survived = [r["key"] for r in res if r["status"] == "survived" and r["key"] not in equivalent]
+    untriaged = [k for k in survived if k not in triage]
+    m = len(res) - len(equivalent)
+    lo = 0.0 if killed == 0 else float(beta.ppf(alpha / 2, killed, m - killed + 1))
+    hi = 1.0 if killed == m else float(beta.ppf(1 - alpha / 2, killed + 1, m - killed))
+    exhaustive = len(res) == report["n_mutants"]
+    return {
+        "sampled": len(res),
+        "killed": killed,
+        "equivalent": len(equivalent),
+        "survived": len(survived),
+        "untriaged_survivors": untriaged,
+        "score": killed / m if m else None,
+        "interval": None if exhaustive else [lo, hi],
+        "interval_level": None if exhaustive else 1 - alpha,
+        "exhaustive": exhaustive,
+    }
+
+
+def _write(path: Path, report: dict) -> None:
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text(json.dumps(report, indent=1, ensure_ascii=False) + "\n")
+    os.replace(tmp, path)
+
+
+def run(args: argparse.Namespace) -> dict:
+    out = Path(args.out)
+    module = args.module
+    source = Path(module).read_text()
+    mutants = enumerate_mutants(module)
+    if args.resume and out.exists():
+        report = json.loads(out.read_text())
+        if report.get("schema") != SCHEMA or report["module"] != module:
+            raise SystemExit(f"{out} is not a mutation report of {module}")
+        if report["n_mutants"] != len(mutants):
+            raise SystemExit(
+                f"{module} now has {len(mutants)} mutants, the report {report['n_mutants']}: "
+                "the module changed; start a new report"
+            )
+    else:
+        report = {
+            "schema": SCHEMA,
+            "module": module,
+            "runner": args.runner,
+            "tool": "mutmut " + getattr(_mutmut(), "__version__", "2.5.1"),
+            "n_mutants": len(mutants),
+            "seed": args.seed,
+            "sample_indices": draw_sample(len(mutants), args.sample, args.seed),
+            "results": [],
+            "triage": {},
+        }
+    done = {r["index"]: r for r in report["results"]}
+    todo = [
+        i
+        for i in report["sample_indices"]
+        if i not in done or (args.rerun_survivors and done[i]["status"] == "survived")
+    ]
+    for n, i in enumerate(todo, 1):
+        m = mutants[i]
+        mutated = mutate_source(module, source, m)
+        t0 = time.perf_counter()
+        try:
+            Path(module).write_text(mutated)
+            try:
+                proc = subprocess.run(
+                    report["runner"],
+                    shell=True,
+                    timeout=args.timeout,
+                    stdout=subprocess.DEVNULL,
+                    stderr=subprocess.DEVNULL,
+                )
+                status = "survived" if proc.returncode == 0 else "killed"
+            except subprocess.TimeoutExpired:
+                status = "timeout"
+        finally:
+            Path(module).write_text(source)
+        row = {
+            "index": i,
+            "key": mutant_key(m),
+            "line_number": m["line_number"],
+            "diff": _diff(source, mutated),
+            "status": status,
+            "seconds": round(time.perf_counter() - t0, 1),
+        }
+        done[i] = row
+        report["results"] = [done[j] for j in sorted(done)]
+        report["summary"] = score(report, args.alpha)
+        _write(out, report)
+        print(f"[{n}/{len(todo)}] {row['key']} {status} {row['seconds']} s", flush=True)
+    report["summary"] = score(report, args.alpha)
+    _write(out, report)
+    return report
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    p.add_argument("module", help="the source file to mutate (repository-relative)")
+    p.add_argument("--runner", help="command; exit 0 = the mutant survived")
+    p.add_argument("--sample", type=int, default=60, help="mutants to draw (0: all)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the sample")
+    p.add_argument("--alpha", type=float, default=0.05, help="1 - level of the interval")
+    p.add_argument("--timeout", type=float, default=900.0, help="seconds per mutant")
+    p.add_argument("--out", required=True, help="JSON report (also the checkpoint)")
+    p.add_argument("--resume", action="store_true", help="continue the report in --out")
+    p.add_argument("--rerun-survivors", action="store_true", help="run survivors again")
+    p.add_argument("--summary", action="store_true", help="print the summary of --out and exit")
+    args = p.parse_args(argv)
+    if args.summary:
+        report = json.loads(Path(args.out).read_text())
+        print(json.dumps(score(report, args.alpha), indent=1))
+        return 0
+    if not args.runner and not args.resume:
+        p.error("--runner is needed for a new report")
+    report = run(args)
+    print(json.dumps(report["summary"], indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
