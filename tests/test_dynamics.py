@@ -205,3 +205,32 @@ def test_a_byzantine_message_with_a_subnormal_coordinate_does_not_stop_the_run(n
     assert tr.n_approx >= v.size > 0 and np.all(v <= dynamics.ROUNDING_TOL_REL * np.abs(tr.Y).max())
     for t in range(sc.iterations):  # s_i(t) in the hull of the round's normal transmissions
         assert hull_contains(tr.Y[t], tr.S[t], tol=1e-9).all()
+
+
+@pytest.mark.parametrize("lam, ups", [(0.7, 0.93), (2.0, 0.999), (1e-3, 0.61), (3.0, 0.5)])
+def test_noise_sd_is_correctly_rounded_at_every_working_precision(lam, ups):
+    """σ(t) = λυ^t correctly rounded, whatever the width of the integer interval that tracks
+    it (``bits``): a narrow interval only sends more values to the exact fraction."""
+    from fractions import Fraction
+
+    from ppadrc.dynamics import _noise_sd
+
+    T = 300
+    exact = [float(Fraction(lam) * Fraction(ups) ** t) for t in range(T)]
+    for bits in (8, 16, 40, 128):
+        assert _noise_sd(lam, ups, T, bits).tolist() == exact, bits
+
+
+def test_rounded_acceptance_levels():
+    """``_accept_rounded``: level 2 when the displacement bound (rho, plus the violation bound
+    below the acceptance depth) is within ROUNDING_TOL_REL of the set's small scale, else 3
+    (no acceptable point); the bound is returned."""
+    from ppadrc.dynamics import ROUNDING_TOL_REL, _accept_rounded
+
+    tol = ROUNDING_TOL_REL
+    assert _accept_rounded(5, 3, 0.0, 0.5 * tol, 1.0) == (2, 0.5 * tol)
+    assert _accept_rounded(5, 3, 7.0, 2.0 * tol, 1.0) == (3, 2.0 * tol)
+    acc, v = _accept_rounded(1, 3, 0.25 * tol, 0.25 * tol, 1.0)
+    assert acc == 2 and v == 0.5 * tol * (1.0 + 2.0**-52)
+    acc, v = _accept_rounded(1, 3, tol, 0.25 * tol, 1.0)
+    assert acc == 3 and v == 1.25 * tol * (1.0 + 2.0**-52)
