@@ -13,7 +13,8 @@ stopped (``--resume``). Survivors are triaged in the report's ``triage`` map (mu
 Score = killed / (sampled - equivalent). Over the module's N mutants the sample estimates the
 score of the whole module: the report states a Clopper-Pearson interval at level ``--alpha``
 for it (sampling without replacement from a finite population makes this interval
-conservative). With ``--sample`` >= N every mutant runs and the score is exact.
+conservative). The sample runs in a seeded random order, so the mutants of an interrupted run
+are a uniform random sample too. With ``--sample`` >= N every mutant runs and the score is exact.
 
 The module is mutated in place: run it in a working tree of its own, and run nothing else there
 meanwhile. Usage (repository root, project environment):
@@ -145,9 +146,12 @@ def run(args: argparse.Namespace) -> dict:
             "triage": {},
         }
     done = {r["index"]: r for r in report["results"]}
+    # processed in a seeded random order: the mutants done so far (an interrupted run) are
+    # themselves a uniform random sample of the module's mutants
+    order = np.random.default_rng([args.seed, 1]).permutation(report["sample_indices"])
     todo = [
-        i
-        for i in report["sample_indices"]
+        int(i)
+        for i in order
         if i not in done or (args.rerun_survivors and done[i]["status"] == "survived")
     ]
     for n, i in enumerate(todo, 1):
@@ -189,25 +193,61 @@ def run(args: argparse.Namespace) -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
-    p.add_argument("module", help="the source file to mutate (repository-relative)")
+    p.add_argument("module", nargs="?", help="the source file to mutate (repository-relative)")
     p.add_argument("--runner", help="command; exit 0 = the mutant survived")
     p.add_argument("--sample", type=int, default=60, help="mutants to draw (0: all)")
     p.add_argument("--seed", type=int, default=0, help="seed of the sample")
     p.add_argument("--alpha", type=float, default=0.05, help="1 - level of the interval")
     p.add_argument("--timeout", type=float, default=900.0, help="seconds per mutant")
-    p.add_argument("--out", required=True, help="JSON report (also the checkpoint)")
+    p.add_argument("--out", help="JSON report (also the checkpoint)")
     p.add_argument("--resume", action="store_true", help="continue the report in --out")
     p.add_argument("--rerun-survivors", action="store_true", help="run survivors again")
-    p.add_argument("--summary", action="store_true", help="print the summary of --out and exit")
+    p.add_argument(
+        "--triage", metavar="FILE", help="set the report's triage map from FILE (JSON) and exit"
+    )
+    p.add_argument("--check", action="store_true", help="exit 1 if a survivor is left untriaged")
+    p.add_argument(
+        "--summary", nargs="+", metavar="REPORT", help="print the reports' summaries and exit"
+    )
     args = p.parse_args(argv)
     if args.summary:
-        report = json.loads(Path(args.out).read_text())
-        print(json.dumps(score(report, args.alpha), indent=1))
+        out = {}
+        for path in args.summary:
+            report = json.loads(Path(path).read_text())
+            if report.get("schema") != SCHEMA:
+                raise SystemExit(f"{path} is not a {SCHEMA} report")
+            out[report["module"]] = {
+                **score(report, args.alpha),
+                "n_mutants": report["n_mutants"],
+                "runner": report["runner"],
+                "seed": report["seed"],
+                "report": str(path),
+            }
+        print(json.dumps(out, indent=1))
         return 0
+    if args.triage:
+        if not args.out:
+            p.error("--triage needs --out (the report)")
+        report = json.loads(Path(args.out).read_text())
+        triage = json.loads(Path(args.triage).read_text())
+        keys = {r["key"] for r in report["results"]}
+        unknown = sorted(set(triage) - keys)
+        if unknown:
+            raise SystemExit(f"{args.triage}: not mutants of the report: {unknown}")
+        report["triage"] = triage
+        report["summary"] = score(report, args.alpha)
+        _write(Path(args.out), report)
+        print(json.dumps(report["summary"], indent=1))
+        return 0
+    if not args.module or not args.out:
+        p.error("a module and --out are needed")
     if not args.runner and not args.resume:
         p.error("--runner is needed for a new report")
     report = run(args)
     print(json.dumps(report["summary"], indent=1))
+    if args.check and report["summary"]["untriaged_survivors"]:
+        print(f"untriaged survivors: {report['summary']['untriaged_survivors']}", file=sys.stderr)
+        return 1
     return 0
 
 
