@@ -30,6 +30,7 @@ import argparse
 import difflib
 import json
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -154,6 +155,11 @@ def run(args: argparse.Namespace) -> dict:
         for i in order
         if i not in done or (args.rerun_survivors and done[i]["status"] == "survived")
     ]
+
+    def _terminate(signum, frame):  # SIGTERM: leave through ``finally`` (restores the file)
+        raise KeyboardInterrupt(f"signal {signum}")
+
+    signal.signal(signal.SIGTERM, _terminate)
     for n, i in enumerate(todo, 1):
         m = mutants[i]
         mutated = mutate_source(module, source, m)

@@ -178,3 +178,11 @@ def test_a_registered_algorithm_needs_its_declared_fields():
     )
     assert alg.compute_batch is None and alg.probability is None and alg.dims is None
     assert alg.max_n is None and alg.randomized is False
+
+
+def test_default_algorithms():
+    assert centerpoint(POINTS).algorithm == "exact"
+    sets = np.stack([POINTS, POINTS[::-1]])
+    pts, depths = centerpoint_batch(sets)
+    ref, ref_depths = centerpoint_batch(sets, "exact2d")
+    assert np.array_equal(pts, ref) and np.array_equal(depths, ref_depths)
