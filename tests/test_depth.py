@@ -179,3 +179,28 @@ def test_depth_tiny_beside_unit_is_exact():
 def test_depth_1d():
     x = np.array([[0.0], [1.0], [2.0], [2.0]])
     assert list(halfspace_depth(x, np.array([[2.0], [1.0], [3.0]]))) == [2, 2, 0]
+
+
+def test_depth2d_one_in_numba_code_equals_halfspace_depth():
+    """``depth2d_one`` (the exact 2-D depth the kernels call inside numba code) against the
+    public ``halfspace_depth`` on general, duplicated, collinear and wide-magnitude sets, and
+    SCALE_FAILED for non-finite input."""
+    from ppadrc.geometry.depth import SCALE_FAILED, depth2d_one
+
+    rng = np.random.default_rng(1)
+    sets = [rng.standard_normal((m, 2)) for m in (1, 2, 3, 5, 9, 17)]
+    sets.append(np.repeat(rng.standard_normal((3, 2)), 3, axis=0))
+    sets.append(np.outer(np.arange(7.0), [1.0, 2.0]))
+    wide = rng.standard_normal((8, 2))
+    wide[0] *= 2.0**300
+    wide[1] *= 2.0**-300
+    sets.append(wide)
+    for P in sets:
+        queries = np.vstack([P, P.mean(axis=0), rng.standard_normal((4, 2))])
+        ref = halfspace_depth(P, queries)
+        got = [depth2d_one(P, q[0], q[1]) for q in queries]
+        assert got == ref.tolist()
+    bad = sets[4].copy()
+    bad[0, 0] = np.nan
+    assert depth2d_one(bad, 0.0, 0.0) == SCALE_FAILED
+    assert depth2d_one(sets[4], np.inf, 0.0) == SCALE_FAILED

@@ -234,3 +234,21 @@ def test_rounded_acceptance_levels():
     assert acc == 2 and v == 0.5 * tol * (1.0 + 2.0**-52)
     acc, v = _accept_rounded(1, 3, tol, 0.25 * tol, 1.0)
     assert acc == 3 and v == 1.25 * tol * (1.0 + 2.0**-52)
+
+
+def test_centre_of_a_rounded_received_set_with_the_relaxed_depth():
+    """``centerpoint_of_received_set`` on a set the kernels round first (magnitudes 2^±600):
+    the violation includes the rounding rho, with the paper's guarantee and with
+    ``centerpoint_depth="n/6"`` (the acceptance depth ceil(m/6))."""
+    from ppadrc.dynamics import centerpoint_of_received_set, round_to_scaling
+
+    rng = np.random.default_rng(0)
+    pts = rng.standard_normal((7, 2))
+    pts[0] *= 2.0**600
+    pts[1] *= 2.0**-600
+    rho = round_to_scaling(pts.copy(), 7)
+    assert 0.0 < rho < np.inf
+    s, dep, k, viol, scale = centerpoint_of_received_set(pts)
+    s6, dep6, k6, viol6, scale6 = centerpoint_of_received_set(pts, "n/6")
+    assert np.array_equal(s, s6) and (dep, k, scale) == (dep6, k6, scale6)
+    assert k == 3 and dep >= k and viol == viol6 == rho
