@@ -91,7 +91,7 @@ def score(report: dict, alpha: float) -> dict:
     """Killed / (sampled − equivalent) with a Clopper–Pearson interval for the module's score."""
     from scipy.stats import beta
 
-    triage = report.get("triage", {})
+    triage = {**report.get("inherited_triage", {}), **report.get("triage", {})}
     res = report["results"]
     equivalent = [r["key"] for r in res if triage.get(r["key"], {}).get("verdict") == "equivalent"]
     killed = sum(r["status"] in ("killed", "timeout") for r in res)
@@ -145,6 +145,19 @@ def run(args: argparse.Namespace) -> dict:
             "sample_indices": draw_sample(len(mutants), args.sample, args.seed),
             "results": [],
             "triage": {},
+        }
+    if args.triage_from:
+        # reuse the triage of an earlier report for the same mutants (same key and diff)
+        old = json.loads(Path(args.triage_from).read_text())
+        diffs = {r["key"]: r["diff"] for r in old["results"]}
+        report["triage_from"] = str(args.triage_from)
+        cur = {mutant_key(m): m for m in mutants}
+        report["inherited_triage"] = {
+            k: v
+            for k, v in old.get("triage", {}).items()
+            if k in cur
+            and k in diffs
+            and diffs[k] == _diff(source, mutate_source(module, source, cur[k]))
         }
     done = {r["index"]: r for r in report["results"]}
     # processed in a seeded random order: the mutants done so far (an interrupted run) are
@@ -210,6 +223,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--rerun-survivors", action="store_true", help="run survivors again")
     p.add_argument(
         "--triage", metavar="FILE", help="set the report's triage map from FILE (JSON) and exit"
+    )
+    p.add_argument(
+        "--triage-from",
+        metavar="REPORT",
+        help="reuse REPORT's triage for the same mutants (same key and diff)",
     )
     p.add_argument("--check", action="store_true", help="exit 1 if a survivor is left untriaged")
     p.add_argument(

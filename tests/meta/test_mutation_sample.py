@@ -106,3 +106,22 @@ def test_summary_of_several_reports(tmp_path, capsys):
     p.write_text(json.dumps({**rep, "schema": "other"}))
     with pytest.raises(SystemExit, match="not a"):
         ms.main(["--summary", str(p)])
+
+
+def test_triage_is_inherited_for_the_same_mutants_only(tmp_path, monkeypatch):
+    (tmp_path / "toy.py").write_text(TOY)
+    monkeypatch.chdir(tmp_path)
+    first, second = tmp_path / "a.json", tmp_path / "b.json"
+    base = ["toy.py", "--runner", RUNNER, "--sample", "0", "--timeout", "60"]
+    assert ms.main([*base, "--out", str(first), "--check"]) == 1
+    rep = json.loads(first.read_text())
+    survived = [r["key"] for r in rep["results"] if r["status"] == "survived"]
+    tri = tmp_path / "tri.json"
+    tri.write_text(json.dumps({k: {"verdict": "equivalent", "reason": "label"} for k in survived}))
+    ms.main(["--triage", str(tri), "--out", str(first)])
+    assert ms.main([*base, "--out", str(second), "--triage-from", str(first), "--check"]) == 0
+    assert sorted(json.loads(second.read_text())["inherited_triage"]) == sorted(survived)
+    # a different mutant at the same key is not covered by the old triage
+    (tmp_path / "toy.py").write_text(TOY.replace('"toy"', '"other"'))
+    third = tmp_path / "c.json"
+    assert ms.main([*base, "--out", str(third), "--triage-from", str(first), "--check"]) == 1
