@@ -238,3 +238,27 @@ def test_calibration_runs_default_and_case_override():
     assert calibration_runs({"runs_explore": 40, "runs_confirm": 150, "runs_calibrate": 600}) == 600
     with pytest.raises(ParameterError, match="runs_calibrate"):
         calibration_runs({"runs_explore": 40, "runs_confirm": 150, "runs_calibrate": 1})
+
+
+@pytest.mark.parametrize("algorithm", ["radon", "exact2d"])
+def test_depth_claim_confirms_a_randomized_guarantee_on_fresh_seeds(algorithm, monkeypatch):
+    """depth/<alg>: the confirmation of a randomized algorithm draws its seeds from a range no
+    exploration seed reaches (>= 2^20, one block per confirm_seed) and ten times the
+    exploration's trials; a deterministic one runs once from the case's seed."""
+    claim = get_claim(f"depth/{algorithm}")
+    calls = []
+    real = claim._depths
+
+    def spy(pts, seed0, trials):
+        calls.append((seed0, trials))
+        return real(pts, seed0, trials)
+
+    monkeypatch.setattr(claim, "_depths", spy)
+    pts = np.random.default_rng(2).standard_normal((12, 2)).tolist()
+    case = {"kind": "points", "points": pts, "seed": 3, "confirm_seed": 7, "trials": 4}
+    claim.confirm(case, {}, 0.01)
+    ((seed0, trials),) = calls
+    if algorithm == "radon":
+        assert seed0 == 2**20 + 1_000_003 * 7 % 2**30 and seed0 >= 2**20 and trials == 40
+    else:
+        assert (seed0, trials) == (7, 1)
