@@ -262,3 +262,20 @@ def test_depth_claim_confirms_a_randomized_guarantee_on_fresh_seeds(algorithm, m
         assert seed0 == 2**20 + 1_000_003 * 7 % 2**30 and seed0 >= 2**20 and trials == 40
     else:
         assert (seed0, trials) == (7, 1)
+
+
+def test_t2_confirmation_tests_one_minus_d_over_chi():
+    """T2 on paper-2d (T = 20) with a calibration wide enough (δ < 1): the bound tested is
+    1 - d/χ, the test is conclusive, and Theorem 2 (Chebyshev's inequality, true) is not
+    refuted: the upper confidence bound of P{D̂_M <= widened √χ} is above it."""
+    from ppadrc.claims.cases import scenario_case
+    from ppadrc.scenario import load_scenario
+
+    sc = load_scenario("paper-2d").to_json()
+    sc["iterations"] = 20
+    case = {**scenario_case(sc, 1, 70000, "tiny"), "runs_calibrate": 2000}
+    ev = get_claim("T2").confirm(case, {"chi": 8.0}, 0.01)
+    assert ev.claimed == {"1-d/χ": 0.75}
+    assert ev.n == case["runs_confirm"] and not ev.details.get("inconclusive")
+    assert ev.details["delta"] < 1
+    assert ev.margin == ev.bound["upper"] - 0.75 and ev.margin >= 0
