@@ -274,8 +274,18 @@ def test_t2_confirmation_tests_one_minus_d_over_chi():
     sc = load_scenario("paper-2d").to_json()
     sc["iterations"] = 20
     case = {**scenario_case(sc, 1, 70000, "tiny"), "runs_calibrate": 2000}
+    assert get_claim("T2").calibration_case(case) is case  # the case's own count wins
     ev = get_claim("T2").confirm(case, {"chi": 8.0}, 0.01)
     assert ev.claimed == {"1-d/χ": 0.75}
     assert ev.n == case["runs_confirm"] and not ev.details.get("inconclusive")
     assert ev.details["delta"] < 1
     assert ev.margin == ev.bound["upper"] - 0.75 and ev.margin >= 0
+
+
+def test_t2_calibrates_on_its_multiple_of_the_default_runs():
+    from ppadrc.claims.sampling import calibration_runs
+
+    t2, l5 = get_claim("T2"), get_claim("L5")
+    case = {"runs_explore": 40, "runs_confirm": 150}
+    assert t2.calibration_multiplier == 8 and calibration_runs(t2.calibration_case(case)) == 600
+    assert l5.calibration_case(case) is case and calibration_runs(case) == 75

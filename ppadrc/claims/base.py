@@ -191,6 +191,20 @@ class Claim:
     uses_residual: bool = False
     #: the confirmation calibrates estimates on fresh runs (more runs under the residual bound)
     calibrates: bool = False
+    #: calibration runs as a multiple of the default (``sampling.calibration_runs``) for a case
+    #: without its own ``runs_calibrate``
+    calibration_multiplier: int = 1
+
+    @classmethod
+    def calibration_case(cls, case: dict[str, Any]) -> dict[str, Any]:
+        """``case`` as the calibration phase reads it: with ``runs_calibrate`` =
+        ``calibration_multiplier`` × the default when the case does not fix it."""
+        from .sampling import calibration_runs
+
+        if cls.calibration_multiplier == 1 or "runs_calibrate" in case:
+            return case
+        return {**case, "runs_calibrate": cls.calibration_multiplier * calibration_runs(case)}
+
     #: what ``ppadrc replay`` promises for this claim's floats (``ppadrc.claims.report``):
     #: 0 = bit for bit on any machine; N > 0 = within N ulp of max(|stored|, |replayed|,
     #: ``replay_float_floor``), because ``replay_float_reason`` (a CPU-dependent solver) holds

@@ -603,6 +603,10 @@ class T2(_ScenarioClaim):
 
     uses_residual = True
     calibrates = True
+    #: the region's radius δ (a Frobenius bound of Bonferroni intervals of fourth moments)
+    #: shrinks as 1/√(calibration runs); at the default count (half the confirmation's) it is
+    #: >= 1 on most cases, which leaves them inconclusive
+    calibration_multiplier = 8
     alpha_split = {  # noqa: RUF012
         "calibration: E[ξ] and Σ on fresh runs (asymptotic confidence region)": 0.5,
         "confirmation: Clopper-Pearson upper bound": 0.5,
@@ -626,7 +630,7 @@ class T2(_ScenarioClaim):
         of entrywise fourth-moment intervals; residual |ξ - ξ_T| <= r_T added to e_μ)."""
         from scipy import stats as sst
 
-        x, r = xi_residual(case, "calibrate")
+        x, r = xi_residual(T2.calibration_case(case), "calibrate")
         m, d = x.shape
         mu = xs.mean(x, axis=0)
         cov = np.atleast_2d(xs.cov(x))

@@ -224,7 +224,7 @@ def alpha_budget(claim: Claim, a_claim: float, case: dict[str, Any]) -> dict[str
         if getattr(claim, "calibrates", False) and "runs_explore" in case:
             from .sampling import calibration_runs
 
-            runs += calibration_runs(case)
+            runs += calibration_runs(claim.calibration_case(case))
         res = runs * RESIDUAL_BETA
         out["residual bound |ξ - ξ_T| <= r_T (runs × β)"] = res
         rest = a_claim - res
