@@ -496,3 +496,14 @@ def test_a_value_above_the_bound_outside_the_hypotheses_is_inapplicable():
     )
     assert res.infinite_lo > res.bound and res.margin < 0
     assert res.verdict == "inapplicable" and any("noise.dims" in h for h in res.hypotheses_failed)
+
+
+def test_identical_configurations_have_divergence_zero_at_the_bound():
+    """x̄₀ = x̄₀′ (δ = 0, dist = 0): the exact D_α is 0 and equals the bound αρ·dist² = 0, which
+    is consistent (the bound is not exceeded); every loosening step is 0, with factor 1."""
+    sc = _scenario(_X0, T=5)
+    res = exact_divergence(ConfigPair(sc, _X0, _X0.copy()), coupling=False)
+    assert res.infinite_lo == res.infinite_hi == res.bound == 0.0
+    assert res.verdict == "consistent" and res.margin == 0.0
+    assert [s.value_over_alpha for s in res.steps] == [0.0] * len(res.steps)
+    assert [s.factor for s in res.steps] == [1.0] * len(res.steps)
