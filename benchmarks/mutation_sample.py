@@ -210,6 +210,89 @@ def run(args: argparse.Namespace) -> dict:
     return report
 
 
+#: modules scored exhaustively with ``mutmut run`` itself (docs/mutation.md, tables there):
+#: (mutants, killed, equivalent, survived)
+MUTMUT_RUNS = {
+    "ppadrc/claims/stats.py": (108, 102, 6, 0),
+    "ppadrc/network/fault_condition.py": (205, 181, 24, 0),
+    "ppadrc/privacy/exact.py": (261, 238, 23, 0),
+}
+README_MARKERS = ("<!-- mutation-scores:start -->", "<!-- mutation-scores:end -->")
+DOCS_MARKERS = ("<!-- mutation-sampled:start -->", "<!-- mutation-sampled:end -->")
+
+
+def _pct(x: float) -> str:
+    return f"{100 * x:.1f} %".replace(".0 %", " %")
+
+
+def _cell(text: str) -> str:
+    return "`" + text.replace("`", "'").replace("|", "\\|") + "`"
+
+
+def render_tables(reports: list[dict]) -> tuple[str, str]:
+    """(README table of every core module's score, docs body: per sampled module its command,
+    sample and every surviving mutant with its triage), from the reports."""
+    rows = ["| module | mutants | run | killed | equivalent | survived | score |"]
+    rows.append("|---|---|---|---|---|---|---|")
+    for mod, (n, k, e, sv) in MUTMUT_RUNS.items():
+        rows.append(f"| `{mod}` | {n} | all | {k} | {e} | {sv} | {_pct(k / (n - e))} |")
+    docs = []
+    for rep in sorted(reports, key=lambda r: r["module"]):
+        s = score(rep, 0.05)
+        run = "all" if s["exhaustive"] else f"{s['sampled']} sampled (seed {rep['seed']})"
+        sc = _pct(s["score"])
+        if s["interval"]:
+            lo, hi = s["interval"]
+            sc += f" [{lo:.2f}, {hi:.2f}]"
+        rows.append(
+            f"| `{rep['module']}` | {rep['n_mutants']} | {run} | {s['killed']} | "
+            f"{s['equivalent']} | {s['survived']} | {sc} |"
+        )
+        triage = {**rep.get("inherited_triage", {}), **rep.get("triage", {})}
+        docs.append(f"### `{rep['module']}`\n")
+        docs.append(f"Command (`--runner`): `{rep['runner']}`\n")
+        docs.append(
+            f"{rep['n_mutants']} mutants; {run}: {s['killed']} killed, {s['equivalent']} "
+            f"equivalent, {s['survived']} survived; score {sc}"
+            + (" (95 % Clopper–Pearson interval for the module)." if s["interval"] else ".")
+            + "\n"
+        )
+        listed = [r for r in rep["results"] if r["key"] in triage]
+        if listed:
+            docs.append("| mutant | diff | triage |")
+            docs.append("|---|---|---|")
+            for r in listed:
+                t = triage[r["key"]]
+                what = (f"killed by `{t['by']}`" if t["verdict"] == "killed" else t["verdict"]) + (
+                    f": {t['reason']}" if t.get("reason") else ""
+                )
+                what = what.replace("|", "\\|")
+                docs.append(
+                    f"| {r['key']} | {_cell(' / '.join(r['diff'].splitlines()))} | {what} |"
+                )
+            docs.append("")
+    return "\n".join(rows), "\n".join(docs).rstrip()
+
+
+def render(paths: list[str], check: bool) -> int:
+    """Write (or with ``check``, verify) the tables in README.md and docs/mutation.md."""
+    sys.path.insert(0, str(Path(__file__).parent))
+    from _pages import splice, write_or_check
+
+    root = Path(__file__).resolve().parents[1]
+    reports = [json.loads(Path(p).read_text()) for p in paths]
+    table, body = render_tables(reports)
+    hint = "python benchmarks/mutation_sample.py --render records/mutation/*.json"
+    rc = 0
+    for page, (a, b), text in (
+        (root / "README.md", README_MARKERS, table),
+        (root / "docs" / "mutation.md", DOCS_MARKERS, body),
+    ):
+        new = splice(page.read_text(), a, b, text, page)
+        rc |= write_or_check(page, new, check, hint)
+    return rc
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     p.add_argument("module", nargs="?", help="the source file to mutate (repository-relative)")
@@ -233,7 +316,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument(
         "--summary", nargs="+", metavar="REPORT", help="print the reports' summaries and exit"
     )
+    p.add_argument("--render", nargs="+", metavar="REPORT", help="write the README and docs tables")
+    p.add_argument("--render-check", action="store_true", help="with --render: check, do not write")
     args = p.parse_args(argv)
+    if args.render:
+        return render(args.render, args.render_check)
     if args.summary:
         out = {}
         for path in args.summary:

@@ -289,3 +289,18 @@ def test_t2_calibrates_on_its_multiple_of_the_default_runs():
     case = {"runs_explore": 40, "runs_confirm": 150}
     assert t2.calibration_multiplier == 8 and calibration_runs(t2.calibration_case(case)) == 600
     assert l5.calibration_case(case) is case and calibration_runs(case) == 75
+
+
+def test_partial_noise_flag_matches_the_beta_hypothesis():
+    """A scenario claim draws (and ``ppadrc verify`` keeps) partial-noise cases exactly when its
+    hypotheses include Theorem 3's β (H-beta: a fraction of dimensions without noise)."""
+    from ppadrc.claims.registry import all_claims
+
+    flagged = {
+        cid: c.partial_noise for cid, c in all_claims().items() if hasattr(c, "partial_noise")
+    }
+    assert flagged
+    for cid, flag in flagged.items():
+        has_beta = any(h.id == "H-beta" for h in get_claim(cid).hypotheses)
+        assert flag == has_beta, cid
+    assert flagged["T3-probability"] is True and flagged["T1-safety"] is False

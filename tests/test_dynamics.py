@@ -252,3 +252,43 @@ def test_centre_of_a_rounded_received_set_with_the_relaxed_depth():
     s6, dep6, k6, viol6, scale6 = centerpoint_of_received_set(pts, "n/6")
     assert np.array_equal(s, s6) and (dep, k, scale) == (dep6, k6, scale6)
     assert k == 3 and dep >= k and viol == viol6 == rho
+
+
+def test_generic_randomized_centerpoint_draws_from_the_run_stream(monkeypatch):
+    """On the generic path a randomized centerpoint (radon) draws from the run's own
+    ``centerpoint`` stream (``RunInputs.centerpoint_seq``): the first call sees a generator in
+    that stream's initial state, every later call the same generator."""
+    import copy
+
+    from ppadrc import dynamics
+    from ppadrc.scenario import load_scenario
+
+    sc = load_scenario("paper-2d").replace(
+        centerpoint="radon", iterations=2, faulty={"count": 0, "strategy": {"kind": "silent"}}
+    )
+    assert dynamics.engine(sc) == "generic"
+    seen = []
+    real = dynamics._generic_centerpoint
+
+    def spy(alg, pts, rng, *args):
+        seen.append((rng, copy.deepcopy(rng.bit_generator.state)))
+        return real(alg, pts, rng, *args)
+
+    monkeypatch.setattr(dynamics, "_generic_centerpoint", spy)
+    dynamics.run(sc, 3, 1)
+    start = np.random.default_rng(dynamics.build_run_inputs(sc, 3, 1).centerpoint_seq)
+    assert len(seen) == 2 * sc.n_normal
+    assert seen[0][1] == start.bit_generator.state
+    assert all(rng is seen[0][0] for rng, _ in seen)
+
+
+def test_degenerate_error_names_run_round_agent_and_the_exact_point_set():
+    from ppadrc.dynamics import _degenerate
+    from ppadrc.errors import DegenerateInputError
+
+    pts = np.array([[0.1, 1.0], [2.0**-1074, -3.0]])
+    err = _degenerate(7, 3, 2, pts, "no representable centerpoint")
+    assert isinstance(err, DegenerateInputError) and err.point_set is pts
+    msg = str(err)
+    assert msg.startswith("run 7: no representable centerpoint at t=3, agent 2; point set (hex")
+    assert all(v.hex() in msg for v in pts.ravel())
