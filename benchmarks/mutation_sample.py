@@ -96,7 +96,8 @@ def score(report: dict, alpha: float) -> dict:
     equivalent = [r["key"] for r in res if triage.get(r["key"], {}).get("verdict") == "equivalent"]
     killed = sum(r["status"] in ("killed", "timeout") for r in res)
     survived = [r["key"] for r in res if r["status"] == "survived" and r["key"] not in equivalent]
-    untriaged = [k for k in survived if k not in triage]
+    # a survivor is settled only as equivalent; one a new test kills must be run again
+    untriaged = survived
     m = len(res) - len(equivalent)
     lo = 0.0 if killed == 0 else float(beta.ppf(alpha / 2, killed, m - killed + 1))
     hi = 1.0 if killed == m else float(beta.ppf(1 - alpha / 2, killed + 1, m - killed))
