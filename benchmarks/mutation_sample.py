@@ -167,7 +167,12 @@ def run(args: argparse.Namespace) -> dict:
     todo = [
         int(i)
         for i in order
-        if i not in done or (args.rerun_survivors and done[i]["status"] == "survived")
+        if i not in done
+        or (
+            args.rerun_survivors
+            and done[i]["status"] == "survived"
+            and report["triage"].get(done[i]["key"], {}).get("verdict") != "equivalent"
+        )
     ]
 
     def _terminate(signum, frame):  # SIGTERM: leave through ``finally`` (restores the file)
@@ -304,7 +309,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--timeout", type=float, default=900.0, help="seconds per mutant")
     p.add_argument("--out", help="JSON report (also the checkpoint)")
     p.add_argument("--resume", action="store_true", help="continue the report in --out")
-    p.add_argument("--rerun-survivors", action="store_true", help="run survivors again")
+    p.add_argument(
+        "--rerun-survivors",
+        action="store_true",
+        help="run the survivors not triaged equivalent again",
+    )
     p.add_argument(
         "--triage", metavar="FILE", help="set the report's triage map from FILE (JSON) and exit"
     )
