@@ -280,6 +280,11 @@ def test_t2_confirmation_tests_one_minus_d_over_chi():
     assert ev.n == case["runs_confirm"] and not ev.details.get("inconclusive")
     assert ev.details["delta"] < 1
     assert ev.margin == ev.bound["upper"] - 0.75 and ev.margin >= 0
+    from ppadrc.claims.stats import clopper_pearson_upper
+
+    (share,) = ev.estimate.values()
+    k = round(share * ev.n)
+    assert ev.bound["upper"] == clopper_pearson_upper(k, ev.n, 0.01 / 2)  # at α/2
 
 
 def test_t2_calibrates_on_its_multiple_of_the_default_runs():
@@ -304,3 +309,10 @@ def test_partial_noise_flag_matches_the_beta_hypothesis():
         has_beta = any(h.id == "H-beta" for h in get_claim(cid).hypotheses)
         assert flag == has_beta, cid
     assert flagged["T3-probability"] is True and flagged["T1-safety"] is False
+
+
+def test_depth_claim_hypothesis_admits_n_up_to_the_algorithm_limit():
+    claim = get_claim("depth/tverberg")
+    (ok,) = claim.check_hypotheses({"points": np.zeros((2000, 1)).tolist()})
+    (too_many,) = claim.check_hypotheses({"points": np.zeros((2001, 1)).tolist()})
+    assert ok.ok and not too_many.ok and "n = 2001" in too_many.detail

@@ -292,3 +292,45 @@ def test_degenerate_error_names_run_round_agent_and_the_exact_point_set():
     msg = str(err)
     assert msg.startswith("run 7: no representable centerpoint at t=3, agent 2; point set (hex")
     assert all(v.hex() in msg for v in pts.ravel())
+
+
+def _radon_generic_scenario():
+    from ppadrc.scenario import load_scenario
+
+    return load_scenario("paper-2d").replace(
+        centerpoint="radon", iterations=2, faulty={"count": 0, "strategy": {"kind": "silent"}}
+    )
+
+
+def test_generic_path_stops_on_a_non_finite_transmission():
+    """States near the float64 limit plus noise of scale 1e308 overflow: the generic path stops
+    with DegenerateInputError naming the cause, instead of computing with an infinite set."""
+    from ppadrc.dynamics import run
+    from ppadrc.errors import DegenerateInputError
+
+    sc = _radon_generic_scenario()
+    x0 = np.asarray(sc.initial_states) * (1.7e308 / np.abs(sc.initial_states).max())
+    sc = sc.replace(initial_states=x0.tolist(), noise={**sc.noise, "scale": 1e308})
+    with pytest.raises(DegenerateInputError, match="a normal transmission is not finite at t=0"):
+        run(sc, 0, 0)
+
+
+def test_generic_randomized_results_below_the_guarantee_are_counted(monkeypatch):
+    """A randomized algorithm's point below g(m, d) is kept and counted
+    (``n_below_guarantee``), not raised: planted once (a point outside the hull, depth 0)."""
+    from ppadrc import dynamics
+
+    sc = _radon_generic_scenario()
+    real = dynamics._generic_centerpoint
+    calls = []
+
+    def plant(alg, pts, rng, *args):
+        calls.append(1)
+        if len(calls) == 3:
+            return pts.max(axis=0) + 1.0, 0, 0.0
+        return real(alg, pts, rng, *args)
+
+    monkeypatch.setattr(dynamics, "_generic_centerpoint", plant)
+    assert dynamics.run(sc, 3, 1).n_below_guarantee == 1
+    monkeypatch.setattr(dynamics, "_generic_centerpoint", real)
+    assert dynamics.run(sc, 3, 1).n_below_guarantee == 0
