@@ -316,3 +316,42 @@ def test_depth_claim_hypothesis_admits_n_up_to_the_algorithm_limit():
     (ok,) = claim.check_hypotheses({"points": np.zeros((2000, 1)).tolist()})
     (too_many,) = claim.check_hypotheses({"points": np.zeros((2001, 1)).tolist()})
     assert ok.ok and not too_many.ok and "n = 2001" in too_many.detail
+
+
+def test_t3_probability_exploration_tries_every_declared_factor(monkeypatch):
+    """T3-probability's exploration scores r_k = f·max{0, λ/√(1-υ²) - l_k} for every f of
+    ``factors`` (in order) and keeps the best."""
+    from ppadrc.claims.cases import scenario_case
+    from ppadrc.scenario import load_scenario
+
+    claim = get_claim("T3-probability")
+    sc = load_scenario("paper-2d-partial").to_json()
+    sc["iterations"] = 10
+    case = scenario_case(sc, 1, 70000, "tiny")
+    tried = []
+    real = claim._r
+
+    def spy(sb, l, e, f):
+        tried.append(f)
+        return real(sb, l, e, f)
+
+    monkeypatch.setattr(claim, "_r", spy)
+    _, params = claim.explore(case)
+    assert tried == [1.02, 1.1, 1.25, 1.5, 2.0, 3.0, 5.0] == list(claim.factors)
+    assert params["factor"] in claim.factors
+
+
+def test_l1_on_a_scenario_case_checks_every_received_set():
+    """L1 on transcripts (the ``thorough`` profile's scenario cases): paper-2d, T = 3, every
+    (t, i) of the transcript is a checked received set, and the lemma holds."""
+    from ppadrc.claims.cases import scenario_case
+    from ppadrc.scenario import load_scenario
+    from ppadrc.testing.assertions import check_claim
+
+    sc = load_scenario("paper-2d").to_json()
+    sc["iterations"] = 3
+    case = {**scenario_case(sc, 1, 70000, "tiny"), "transcripts": 1}
+    sets, excluded = get_claim("L1")._sets(case)
+    assert len(sets) == 3 * len(sc["initial_states"]) and excluded == 0
+    v = check_claim("L1", case)
+    assert v.status == "proved" and v.evidence.n == 24

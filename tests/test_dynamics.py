@@ -334,3 +334,45 @@ def test_generic_randomized_results_below_the_guarantee_are_counted(monkeypatch)
     assert dynamics.run(sc, 3, 1).n_below_guarantee == 1
     monkeypatch.setattr(dynamics, "_generic_centerpoint", real)
     assert dynamics.run(sc, 3, 1).n_below_guarantee == 0
+
+
+def test_low_depth_records_only_points_that_may_leave_the_normal_hull(monkeypatch):
+    """``low_depth`` holds the (t, i) where a (randomized) centerpoint's depth is <= n_f, the
+    number of faulty messages in the set: with no faulty agent, a planted point of depth 1
+    (below radon's g = 2 for m = 19, counted in ``n_below_guarantee``) is not recorded, a point
+    of depth 0 is."""
+    from ppadrc import dynamics
+    from ppadrc.geometry.depth import halfspace_depth
+
+    x0 = np.random.default_rng(8).standard_normal((20, 2))
+    sc = _radon_generic_scenario().replace(initial_states=x0.tolist(), graph={"kind": "complete"})
+    real = dynamics._generic_centerpoint
+    for planted_depth in (1, 0):
+
+        def plant(alg, pts, rng, *args, planted_depth=planted_depth):
+            if plant.calls == 0:
+                plant.calls += 1
+                p = pts[np.argmax(pts[:, 0])] if planted_depth == 1 else pts.max(axis=0) + 1.0
+                assert halfspace_depth(pts, p[None, :])[0] == planted_depth
+                return p, planted_depth, 0.0
+            return real(alg, pts, rng, *args)
+
+        plant.calls = 0
+        monkeypatch.setattr(dynamics, "_generic_centerpoint", plant)
+        tr = dynamics.run(sc, 3, 1)
+        assert tr.n_below_guarantee == 1
+        if planted_depth == 1:
+            assert tr.low_depth.shape == (0, 5)
+        else:
+            assert tr.low_depth.tolist() == [[0, 0, 0, 0, 19]]
+
+
+def test_generic_batch_equals_single_runs():
+    """``run_batch`` on the generic path (no recording) gives each run's final states, bit for
+    bit the same as ``run`` (which records every round)."""
+    from ppadrc import dynamics
+
+    sc = _radon_generic_scenario()
+    finals, _, _ = dynamics.run_batch(sc, 5, range(3))
+    for k in range(3):
+        assert np.array_equal(finals[k], dynamics.run(sc, 5, k).final)
