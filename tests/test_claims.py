@@ -320,7 +320,7 @@ def test_depth_claim_hypothesis_admits_n_up_to_the_algorithm_limit():
 
 def test_t3_probability_exploration_tries_every_declared_factor(monkeypatch):
     """T3-probability's exploration scores r_k = f·max{0, λ/√(1-υ²) - l_k} for every f of
-    ``factors`` (in order) and keeps the best."""
+    its grid (in order) and keeps the best."""
     from ppadrc.claims.cases import scenario_case
     from ppadrc.scenario import load_scenario
 
@@ -337,8 +337,8 @@ def test_t3_probability_exploration_tries_every_declared_factor(monkeypatch):
 
     monkeypatch.setattr(claim, "_r", spy)
     _, params = claim.explore(case)
-    assert tried == [1.02, 1.1, 1.25, 1.5, 2.0, 3.0, 5.0] == list(claim.factors)
-    assert params["factor"] in claim.factors
+    grid = [1.02, 1.1, 1.25, 1.5, 2.0, 3.0, 5.0]
+    assert tried == grid and params["factor"] in grid
 
 
 def test_l1_on_a_scenario_case_checks_every_received_set():

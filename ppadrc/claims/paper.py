@@ -1016,9 +1016,6 @@ class T3Probability(_ScenarioClaim):
             e.append((hi - lo) / 2)
         return l, e
 
-    #: the factors f of r_k = f·max{0, λ/√(1-υ²) - l_k} the exploration tries
-    factors = (1.02, 1.1, 1.25, 1.5, 2.0, 3.0, 5.0)
-
     def _r(self, sb, l, e, f):
         return [max(0.0, sb - (lk - ek)) * f + 1e-9 * sb for lk, ek in zip(l, e)]
 
@@ -1030,7 +1027,7 @@ class T3Probability(_ScenarioClaim):
         dims = sc.noisy_dims
         l, e = self._l_e(x, x0, dims, 0.005 / max(len(dims), 1))  # steering only: no α
         best = None
-        for f in self.factors:
+        for f in (1.02, 1.1, 1.25, 1.5, 2.0, 3.0, 5.0):
             r = self._r(sb, l, e, f)
             inside = hull_contains(hull_C(x0, dims, r), x)
             gap = self._bound(sc, [lk - ek for lk, ek in zip(l, e)], r) - float(inside.mean())
