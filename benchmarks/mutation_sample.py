@@ -186,8 +186,10 @@ def run(args: argparse.Namespace) -> dict:
         try:
             Path(module).write_text(mutated)
             try:
+                rerun = args.rerun_survivors and i in done
+                cmd = args.rerun_runner if rerun and args.rerun_runner else report["runner"]
                 proc = subprocess.run(
-                    report["runner"],
+                    cmd,
                     shell=True,
                     timeout=args.timeout,
                     stdout=subprocess.DEVNULL,
@@ -206,6 +208,8 @@ def run(args: argparse.Namespace) -> dict:
             "status": status,
             "seconds": round(time.perf_counter() - t0, 1),
         }
+        if i in done and args.rerun_survivors and args.rerun_runner:
+            row["rerun_runner"] = args.rerun_runner
         done[i] = row
         report["results"] = [done[j] for j in sorted(done)]
         report["summary"] = score(report, args.alpha)
@@ -238,7 +242,7 @@ def _cell(text: str) -> str:
 def render_tables(reports: list[dict]) -> tuple[str, str]:
     """(README table of every core module's score, docs body: per sampled module its command,
     sample and every surviving mutant with its triage), from the reports."""
-    rows = ["| module | mutants | run | killed | equivalent | survived | score |"]
+    rows = ["| module | mutants | run | killed | equivalent | survived | score [95 % interval] |"]
     rows.append("|---|---|---|---|---|---|---|")
     for mod, (n, k, e, sv) in MUTMUT_RUNS.items():
         rows.append(f"| `{mod}` | {n} | all | {k} | {e} | {sv} | {_pct(k / (n - e))} |")
@@ -313,6 +317,12 @@ def main(argv: list[str] | None = None) -> int:
         "--rerun-survivors",
         action="store_true",
         help="run the survivors not triaged equivalent again",
+    )
+    p.add_argument(
+        "--rerun-runner",
+        metavar="CMD",
+        help="with --rerun-survivors: the command for the reruns (e.g. the new tests only; "
+        "stored per mutant)",
     )
     p.add_argument(
         "--triage", metavar="FILE", help="set the report's triage map from FILE (JSON) and exit"
