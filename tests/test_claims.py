@@ -355,3 +355,23 @@ def test_l1_on_a_scenario_case_checks_every_received_set():
     assert len(sets) == 3 * len(sc["initial_states"]) and excluded == 0
     v = check_claim("L1", case)
     assert v.status == "proved" and v.evidence.n == 24
+
+
+def test_agreement_surrogate_compares_the_disagreement_at_t_and_at_half_t():
+    """T1-agreement/surrogate confirms E[D(T)] <= E[D(T/2)] on fresh runs: its estimates are
+    the means of D over runs of horizon T and of horizon ⌊T/2⌋ (the same runs' prefixes)."""
+    from ppadrc.claims.cases import scenario_case
+    from ppadrc.claims.sampling import finals
+    from ppadrc.claims.stats import mean_bounds
+    from ppadrc.scenario import load_scenario
+
+    claim = get_claim("T1-agreement/surrogate")
+    sc = load_scenario("paper-2d").to_json()
+    sc["iterations"] = 10
+    case = scenario_case(sc, 1, 70000, "tiny")
+    ev = claim.confirm(case, {}, 0.01)
+    d_half = claim._dis(finals(case, "confirm", iterations=5))
+    d_full = claim._dis(finals(case, "confirm"))
+    assert ev.estimate["E[D(T/2)]"] == mean_bounds(d_half, 0.005)[0]
+    assert ev.estimate["E[D(T)]"] == mean_bounds(d_full, 0.005)[0]
+    assert ev.estimate["E[D(T)]"] < ev.estimate["E[D(T/2)]"]
