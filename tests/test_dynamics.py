@@ -376,3 +376,42 @@ def test_generic_batch_equals_single_runs():
     finals, _, _ = dynamics.run_batch(sc, 5, range(3))
     for k in range(3):
         assert np.array_equal(finals[k], dynamics.run(sc, 5, k).final)
+
+
+def test_generic_rounding_level_point_without_certified_depth_is_flagged(monkeypatch):
+    """Where the algorithm refuses a set and the rounding-level point found has bound 0 but a
+    depth below g, the point keeps the smallest positive bound (2^-1074): it is flagged as a
+    rounding-level centre, never passed off as exact."""
+    from ppadrc import dynamics
+    from ppadrc.errors import DegenerateInputError
+    from ppadrc.geometry import rounding_level
+    from ppadrc.geometry.registry import get_algorithm
+
+    pts = np.random.default_rng(4).standard_normal((9, 2))
+    alg = get_algorithm("exact2d")
+
+    class Refusing:
+        name, randomized = alg.name, False
+
+        @staticmethod
+        def compute(p, rng):
+            raise DegenerateInputError("refused")
+
+    outside = pts.max(axis=0) + 1.0  # depth 0 < g = 3, bound (falsely) 0
+    monkeypatch.setattr(rounding_level, "rounding_level_point", lambda p, g, lim: (outside, 0.0))
+    p, dep, v = dynamics._generic_centerpoint(Refusing, pts, None, 3, 1, False, 0, 0, 0)
+    assert np.array_equal(p, outside) and dep == 0 and v == 2.0**-1074
+
+
+def test_generic_depth_without_a_certificate_is_the_certified_lower_bound():
+    """In d >= 5 (no exact depth), a centre without a proven depth counts with the certified
+    lower bound of ``depth_bounds`` (here below the upper bound), never the upper one."""
+    from ppadrc.dynamics import _point_depth
+    from ppadrc.geometry.depth_bounds import depth_bounds
+
+    pts = np.random.default_rng(0).standard_normal((40, 6))
+    p = np.median(pts, axis=0)
+    lo, hi = depth_bounds(pts, p[None, :], target=1)[:2]
+    assert lo[0] < hi[0]
+    assert _point_depth(pts, p, {}, True, 1) == lo[0]
+    assert _point_depth(pts, p, {"proven_depth": 3}, True, 1) == 3
