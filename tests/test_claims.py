@@ -282,9 +282,13 @@ def test_t2_confirmation_tests_one_minus_d_over_chi():
     assert ev.margin == ev.bound["upper"] - 0.75 and ev.margin >= 0
     from ppadrc.claims.stats import clopper_pearson_upper
 
+    # the Clopper-Pearson level: at χ = 0.5 (1 - d/χ < 0, trivially true) one run of the
+    # 150 falls outside the widened threshold, so the bound depends on the level (at α/2)
+    ev = get_claim("T2").confirm(case, {"chi": 0.5}, 0.01)
     (share,) = ev.estimate.values()
     k = round(share * ev.n)
-    assert ev.bound["upper"] == clopper_pearson_upper(k, ev.n, 0.01 / 2)  # at α/2
+    assert k == ev.n - 1
+    assert ev.bound["upper"] == clopper_pearson_upper(k, ev.n, 0.01 / 2)
 
 
 def test_t2_calibrates_on_its_multiple_of_the_default_runs():
