@@ -415,3 +415,37 @@ def test_generic_depth_without_a_certificate_is_the_certified_lower_bound():
     assert lo[0] < hi[0]
     assert _point_depth(pts, p, {}, True, 1) == lo[0]
     assert _point_depth(pts, p, {"proven_depth": 3}, True, 1) == 3
+
+
+def test_run_batch_checks_the_hypotheses_per_graph_draw_unless_told_not_to(monkeypatch):
+    """``run_batch``: the hypotheses are checked once for a fixed graph sequence, once per run
+    for random graphs, and never with ``check=False``."""
+    from ppadrc import dynamics
+    from ppadrc.scenario import load_scenario
+
+    calls = []
+    real = dynamics.check_hypotheses
+    monkeypatch.setattr(
+        dynamics, "check_hypotheses", lambda sc, adj: calls.append(1) or real(sc, adj)
+    )
+    fixed = load_scenario("paper-2d").replace(iterations=3, graph={"kind": "complete"})
+    x0 = np.random.default_rng(2).uniform(-1, 1, (7, 2)).round(3).tolist()
+    rand = fixed.replace(
+        initial_states=x0,
+        faulty={"count": 1, "strategy": {"kind": "fixed", "point": [3.0, 3.0]}},
+        graph={
+            "kind": "random_in_neighbourhoods",
+            "min_normal_in": 5,
+            "faulty_links": "all",
+            "require_rooted_each_round": True,
+        },
+    )
+    for sc, check, expected in (
+        (fixed, True, 1),
+        (rand, True, 3),
+        (rand, False, 0),
+        (fixed, False, 0),
+    ):
+        calls.clear()
+        dynamics.run_batch(sc, 0, range(3), check=check)
+        assert len(calls) == expected, (sc.graph["kind"], check)
