@@ -267,6 +267,12 @@ def render_tables(reports: list[dict]) -> tuple[str, str]:
             + (" (95 % Clopper–Pearson interval for the module)." if s["interval"] else ".")
             + "\n"
         )
+        reruns = sorted({r["rerun_runner"] for r in rep["results"] if r.get("rerun_runner")})
+        for cmd in reruns:
+            docs.append(
+                f"The survivors killed by a new test were run again (`--rerun-survivors`) with "
+                f"`{cmd}`.\n"
+            )
         listed = [r for r in rep["results"] if r["key"] in triage]
         if listed:
             docs.append("| mutant | diff | triage |")

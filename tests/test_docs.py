@@ -250,3 +250,24 @@ def test_readme_verdict_table_is_the_recorded_verify_run():
     text = README.read_text()
     table = text.split(START, 1)[1].split(END, 1)[0]
     assert table == "\n" + verdict_markdown(rec["result"]), "README verdicts are not the record's"
+
+
+def test_mutation_tables_are_rendered_from_the_reports():
+    """The README's and docs/mutation.md's mutation tables are what the stored reports render."""
+    import subprocess
+    import sys
+
+    reports = sorted(str(p) for p in (ROOT / "records" / "mutation").glob("*.json"))
+    assert reports
+    r = subprocess.run(
+        [
+            sys.executable,
+            str(ROOT / "benchmarks" / "mutation_sample.py"),
+            "--render",
+            *reports,
+            "--render-check",
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert r.returncode == 0, r.stderr

@@ -197,13 +197,11 @@ class Claim:
 
     @classmethod
     def calibration_case(cls, case: dict[str, Any]) -> dict[str, Any]:
-        """``case`` as the calibration phase reads it: with ``runs_calibrate`` =
-        ``calibration_multiplier`` × the default when the case does not fix it."""
-        from .sampling import calibration_runs
-
+        """``case`` as the calibration phase reads it (``sampling.calibration_runs``): with the
+        claim's ``calibration_multiplier`` when the case does not fix ``runs_calibrate``."""
         if cls.calibration_multiplier == 1 or "runs_calibrate" in case:
             return case
-        return {**case, "runs_calibrate": cls.calibration_multiplier * calibration_runs(case)}
+        return {**case, "calibration_multiplier": cls.calibration_multiplier}
 
     #: what ``ppadrc replay`` promises for this claim's floats (``ppadrc.claims.report``):
     #: 0 = bit for bit on any machine; N > 0 = within N ulp of max(|stored|, |replayed|,

@@ -68,7 +68,8 @@ def xi(case: dict[str, Any], phase: str) -> np.ndarray:
 
 def calibration_runs(case: dict[str, Any]) -> int:
     """Runs of the calibration phase: the case's ``runs_calibrate`` when it has one, else half
-    the confirmation's (at least the exploration's)."""
+    the confirmation's (at least the exploration's), times the ``calibration_multiplier`` a
+    claim's ``calibration_case`` adds (1 without it)."""
     if "runs_calibrate" in case:
         runs = int(case["runs_calibrate"])
         if runs < 2:
@@ -76,7 +77,8 @@ def calibration_runs(case: dict[str, Any]) -> int:
 
             raise ParameterError("runs_calibrate", f"must be at least 2; got {runs}")
         return runs
-    return max(int(case["runs_explore"]), int(case["runs_confirm"]) // 2)
+    default = max(int(case["runs_explore"]), int(case["runs_confirm"]) // 2)
+    return int(case.get("calibration_multiplier", 1)) * default
 
 
 def scenario_hypotheses(
