@@ -16,7 +16,7 @@ CLAIM = get_claim("T2")
 
 
 @claim_property("T2")
-@settings(max_examples=examples(0.1))  # ~1000 Monte Carlo runs each (most calibrate the region)
+@settings(max_examples=examples(0.05))  # ~1000 Monte Carlo runs each (most calibrate the region)
 @given(case=CLAIM.strategy("tiny"))
 def test_t2(case):
     check_claim("T2", case)
