@@ -89,28 +89,28 @@ def _diff(before: str, after: str) -> str:
 
 def score(report: dict, alpha: float) -> dict:
     """Killed / (sampled − equivalent) with a Clopper–Pearson interval for the module's score."""
-    from scipy.stats import beta
+    from ppadrc.claims.stats import clopper_pearson_lower, clopper_pearson_upper
 
     triage = {**report.get("inherited_triage", {}), **report.get("triage", {})}
     res = report["results"]
     equivalent = [r["key"] for r in res if triage.get(r["key"], {}).get("verdict") == "equivalent"]
     killed = sum(r["status"] in ("killed", "timeout") for r in res)
-    survived = [r["key"] for r in res if r["status"] == "survived" and r["key"] not in equivalent]
     # a survivor is settled only as equivalent; one a new test kills must be run again
-    untriaged = survived
+    survived = [r["key"] for r in res if r["status"] == "survived" and r["key"] not in equivalent]
     m = len(res) - len(equivalent)
-    lo = 0.0 if killed == 0 else float(beta.ppf(alpha / 2, killed, m - killed + 1))
-    hi = 1.0 if killed == m else float(beta.ppf(1 - alpha / 2, killed + 1, m - killed))
     exhaustive = len(res) == report["n_mutants"]
+    if m and not exhaustive:  # two-sided: alpha/2 on each side
+        lo = clopper_pearson_lower(killed, m, alpha / 2)
+        hi = clopper_pearson_upper(killed, m, alpha / 2)
     return {
         "sampled": len(res),
         "killed": killed,
         "equivalent": len(equivalent),
         "survived": len(survived),
-        "untriaged_survivors": untriaged,
+        "untriaged_survivors": survived,
         "score": killed / m if m else None,
-        "interval": None if exhaustive else [lo, hi],
-        "interval_level": None if exhaustive else 1 - alpha,
+        "interval": None if exhaustive or not m else [lo, hi],
+        "interval_level": None if exhaustive or not m else 1 - alpha,
         "exhaustive": exhaustive,
     }
 
